@@ -1,0 +1,147 @@
+"""Comparison of a replicated value with a published one: the status rule.
+
+Statuses, in the order they are decided:
+
+``not-determinable``
+    The paper does not give the value (``published: null``).
+``pending``
+    The stage that computes the value does not exist yet, or produced no value.
+``reproduced``
+    ``digits``: equal after rounding to the printed decimals; ``category``:
+    equal text; ``holds``/``at_most``/``below``: the stated relation is true.
+``close``
+    ``digits`` only: not equal at the printed digits, but
+    |replicated - published| <= tol * |published| (tol default 2 %).
+``discrepant``
+    ``digits`` only: outside the tolerance.
+``contradicted``
+    ``category``, ``holds``, ``at_most``, ``below``: computed false.
+"""
+
+import math
+from dataclasses import dataclass
+from decimal import ROUND_HALF_UP, Decimal
+
+from .registry import parse_number, printed_decimals
+
+STATUSES = ("reproduced", "close", "discrepant", "contradicted", "not-determinable", "pending")
+DEFAULT_REL_TOL = 0.02
+_TRUE = {"true", "holds", "yes", "1"}
+_FALSE = {"false", "fails", "no", "0"}
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """Outcome of comparing one replicated value with its published value.
+
+    Attributes
+    ----------
+    status : str
+        One of :data:`STATUSES`.
+    replicated : str
+        The replicated value as shown (rounded to the printed digits plus two
+        more for numbers).
+    abs_error, rel_error : float
+        ``replicated - published`` and its ratio to |published| (NaN when not numeric).
+    reason : str
+        One sentence saying why the status follows.
+    """
+
+    status: str
+    replicated: str
+    abs_error: float = math.nan
+    rel_error: float = math.nan
+    reason: str = ""
+
+
+def round_printed(value, decimals):
+    """Round half away from zero to ``decimals`` places, as a printed number would be."""
+    q = Decimal(1).scaleb(-decimals)
+    return float(Decimal(repr(float(value))).quantize(q, rounding=ROUND_HALF_UP))
+
+
+def _as_bool(value):
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, (int, float)) and not isinstance(value, bool) and value in (0, 1):
+        return bool(value)
+    t = str(value).strip().lower()
+    if t in _TRUE:
+        return True
+    if t in _FALSE:
+        return False
+    raise ValueError(f"expected a truth value (true/false), got {value!r}")
+
+
+def _fmt(value, decimals):
+    return f"{value:.{decimals + 2}f}" if math.isfinite(value) else str(value)
+
+
+def compare(published, replicated, rule, rel_tol=DEFAULT_REL_TOL, available=True):
+    """Status of a replicated value against a published one.
+
+    Parameters
+    ----------
+    published : str or None
+        The value as printed; None when the paper does not give it.
+    replicated : float, bool, str or None
+        The value computed by the pipeline; None when it has not been computed.
+    rule : {"digits", "category", "holds", "at_most", "below"}
+        The comparison rule of the registry entry.
+    rel_tol : float
+        Relative tolerance of ``close`` for the ``digits`` rule.
+    available : bool
+        Whether the stage that computes the value exists.
+
+    Returns
+    -------
+    Comparison
+
+    Raises
+    ------
+    ValueError
+        For an unknown rule, or a replicated value of the wrong type for the rule.
+    """
+    if rule not in ("digits", "category", "holds", "at_most", "below"):
+        raise ValueError(f"rule: expected digits, category, holds, at_most or below, got {rule!r}")
+    if not 0 < rel_tol < 1:
+        raise ValueError(f"rel_tol: expected a number in (0, 1), got {rel_tol!r}")
+    shown = "" if replicated is None else str(replicated)
+    if published is None:
+        return Comparison("not-determinable", shown, reason="the paper does not give this value")
+    if not available or replicated is None or (isinstance(replicated, float) and math.isnan(replicated)):
+        return Comparison("pending", shown, reason="its stage has not computed it yet")
+
+    if rule == "category":
+        ok = str(replicated).strip().lower() == str(published).strip().lower()
+        return Comparison("reproduced" if ok else "contradicted", str(replicated),
+                          reason=f"computed {replicated!r}, published {published!r}")
+    if rule == "holds":
+        ok = _as_bool(replicated)
+        return Comparison("reproduced" if ok else "contradicted", "holds" if ok else "fails",
+                          reason="the statement is computed " + ("true" if ok else "false"))
+
+    pub = parse_number(published)
+    rep = float(replicated)
+    abs_err = rep - pub
+    rel_err = abs_err / abs(pub) if pub != 0 else (0.0 if rep == 0 else math.inf)
+    if rule in ("at_most", "below"):
+        ok = rep <= pub if rule == "at_most" else rep < pub
+        sign = "<=" if rule == "at_most" else "<"
+        return Comparison("reproduced" if ok else "contradicted", f"{rep:.4g}", abs_err, rel_err,
+                          f"computed {rep:.4g} {sign} {published} is {'true' if ok else 'false'}")
+    decimals = printed_decimals(published)
+    shown = _fmt(rep, decimals)
+    if math.isfinite(rep) and round_printed(rep, decimals) == round_printed(pub, decimals):
+        return Comparison("reproduced", shown, abs_err, rel_err,
+                          f"rounds to the printed {published}")
+    if pub == 0:
+        # No relative scale: "close" means within tol in the printed unit's last digit.
+        ok = abs(abs_err) <= rel_tol * 10.0 ** (-decimals)
+    else:
+        ok = abs(rel_err) <= rel_tol
+    if ok:
+        return Comparison("close", shown, abs_err, rel_err,
+                          f"differs by {100 * rel_err:+.2f} %, within {100 * rel_tol:g} %")
+    return Comparison("discrepant", shown, abs_err, rel_err,
+                      f"differs by {100 * rel_err:+.2f} %, outside {100 * rel_tol:g} %")

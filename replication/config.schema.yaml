@@ -1,0 +1,123 @@
+# JSON Schema (as YAML) of the workflow configuration (config/config.yaml).
+# Every key has a type, a description and a default. Config holds choices,
+# not published numbers: those live in replication/registry.yaml.
+$schema: "https://json-schema.org/draft/2020-12/schema"
+type: object
+additionalProperties: false
+description: Replication workflow configuration.
+properties:
+  readings:
+    type: object
+    additionalProperties: false
+    description: Options of each interpretation axis; the first listed is the literal reading.
+    default: {}
+    properties:
+      lambdas:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [printed, exact]}
+        description: Eigenvalues of Eq. 6 - rounded as printed, or exact roots.
+        default: [printed, exact]
+      normalisation:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [closed_form, renormalised]}
+        description: Mode amplitude A_i (Eq. 7).
+        default: [closed_form, renormalised]
+      beam_data:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [printed, derived]}
+        description: I, rho, J_b, J_tot as printed or derived from the section.
+        default: [printed, derived]
+      payload_term:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [printed, tip_mass]}
+        description: Gamma_i of Eq. 12 as printed, or the standard tip-mass term.
+        default: [printed, tip_mass]
+      plant_parameters:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [printed, computed]}
+        description: Nominal plant from Eqs. 31-36 as printed, or from the modal model.
+        default: [printed, computed]
+      damping:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, minimum: 0, exclusiveMaximum: 1}
+        description: Modal damping ratios zeta to evaluate (0 is the paper's model).
+        default: [0.0, 0.005, 0.02]
+      relative_error:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [elementwise, sigma]}
+        description: Form of the relative error of Fig. 6.
+        default: [elementwise, sigma]
+  model:
+    type: object
+    additionalProperties: false
+    description: Overrides of the paper's model data (null = as printed in the registry).
+    default: {}
+    properties:
+      payload_mass:
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        description: Tip payload m_p [kg]; null takes the paper's 0.25 kg.
+        default: null
+      uncertainty_box:
+        type: [number, "null"]
+        minimum: 0
+        exclusiveMaximum: 1
+        description: Relative half-width of the box of Eq. 37 (0.25 = +-25 %); null takes the paper's.
+        default: null
+      steel_density:
+        type: number
+        exclusiveMinimum: 0
+        description: Steel density [kg/m^3] for the beam_data=derived reading; the paper gives none.
+        default: 7850.0
+  weights:
+    type: object
+    additionalProperties: false
+    description: Weights the paper does not give.
+    default: {}
+    properties:
+      W_u:
+        type: number
+        exclusiveMinimum: 0
+        description: Constant control-effort weight W_u of Eq. 28 (not given by the paper).
+        default: 1.0
+  grid:
+    type: object
+    additionalProperties: false
+    description: Frequency grid for the relative errors of Fig. 6 [rad/s].
+    default: {}
+    properties:
+      w_min: {type: number, exclusiveMinimum: 0, description: "Lowest frequency, rad/s.", default: 0.01}
+      w_max: {type: number, exclusiveMinimum: 0, description: "Highest frequency, rad/s.", default: 10000.0}
+      n_points: {type: integer, minimum: 50, maximum: 200000, description: Log-spaced points., default: 2000}
+      n_dense:
+        type: integer
+        minimum: 0
+        maximum: 1000
+        description: Extra points within +-3 % of every pole and zero of the nominal and corner plants.
+        default: 24
+  comparison:
+    type: object
+    additionalProperties: false
+    description: Status rule parameters.
+    default: {}
+    properties:
+      rel_tol:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        description: Relative tolerance of the `close` status for printed numbers.
+        default: 0.02

@@ -1,0 +1,145 @@
+"""Readings: the named interpretation choices where the paper is ambiguous.
+
+Each axis has options; the first option listed in config is the *literal*
+(baseline) reading. A stage computes its quantities under every combination of
+the axes that affect it, and records the options in its tables; an axis that
+does not affect a row is recorded as ``"*"``. A claim is therefore evaluated
+under every reading that affects it and only those.
+"""
+
+from dataclasses import dataclass
+from itertools import product
+
+ANY = "*"
+
+
+@dataclass(frozen=True)
+class Axis:
+    """One interpretation choice.
+
+    Attributes
+    ----------
+    name : str
+    question : str
+        What the paper leaves open.
+    options : dict
+        Option name -> what it means.
+    affects : str
+        What it changes downstream.
+    """
+
+    name: str
+    question: str
+    options: dict
+    affects: str
+
+
+AXES = {
+    "lambdas": Axis(
+        "lambdas", "Are the eigenvalues the exact roots of cos(l) cosh(l) = -1, or the "
+        "rounded 1.88, 4.69, 7.85 printed after Eq. 6?",
+        {"printed": "lambda_i = 1.88, 4.69, 7.85 as printed",
+         "exact": "lambda_i = 1.8751, 4.6941, 7.8548 (roots of the frequency equation)"},
+        "every modal coefficient (Eqs. 6-17), hence Eqs. 31-36 when the plant is computed"),
+    "normalisation": Axis(
+        "normalisation", "Eq. 7 says A_i = 1; with rounded lambdas the printed mode shapes are "
+        "not exactly normalised. Keep A_i = 1, or renormalise?",
+        {"closed_form": "A_i = 1/sqrt(l) (= 1 for l = 1 m), as printed",
+         "renormalised": "A_i = 1/sqrt(int phi_i^2 dx) for the lambdas used"},
+        "gamma_i and eta_i (Eq. 14 is not divided by int phi^2); nothing when lambdas are exact"),
+    "beam_data": Axis(
+        "beam_data", "Sec. 4 prints I, rho, J_b, J_tot and also the section and material they "
+        "follow from; they agree only to about 1 %.",
+        {"printed": "I = 39.1 mm^4, rho = 0.585 kg/m, J_b = 0.195, J_tot = 0.39 kg m^2",
+         "derived": "I = b h^3/12, rho = density b h, J_b = rho l^3/3, J_tot = 2 J_b"},
+        "every modal coefficient"),
+    "payload_term": Axis(
+        "payload_term", "Eq. 12 is printed as (m_p/rho) phi_i(l) int phi_i dx / int phi_i^2 dx, "
+        "which is dimensionally consistent only for l = 1 m; the usual tip-mass term is "
+        "(m_p/rho) phi_i(l)^2 / int phi_i^2 dx.",
+        {"printed": "Gamma_i as printed in Eq. 12",
+         "tip_mass": "Gamma_i = (m_p/rho) phi_i(l)^2 / int phi_i^2 dx"},
+        "Gamma_i, hence omega-bar_i (Eq. 10) and beta_i (Eqs. 11, 16)"),
+    "plant_parameters": Axis(
+        "plant_parameters", "Is the nominal plant built from Eqs. 31-36 as printed (rounded), or "
+        "from the modal model?",
+        {"printed": "beta, eta, omega-bar of Eqs. 31-36 as printed",
+         "computed": "beta, eta, omega-bar from the modal model under the modal readings"},
+        "G(s), the corner plants and everything downstream"),
+    "damping": Axis(
+        "damping", "The model has no damping (zeta = 0), which puts every pole of G on the "
+        "imaginary axis; does a small structural damping change the verdicts?",
+        {"0.0": "zeta = 0, as printed"},
+        "poles of G, relative errors near resonances, every stability verdict"),
+    "relative_error": Axis(
+        "relative_error", "Fig. 6 plots |(G_p - G)/G| for a 2 x 2 G; is the error taken entry by "
+        "entry, or as the input-multiplicative sigma-bar(G^-1 (G_p - G)) of Sec. 4.2?",
+        {"elementwise": "l_1 = max over plants and entries of |G_p,ij / G_ij - 1|",
+         "sigma": "l_1 = max over plants of sigma-bar(G^-1 G_p - I)"},
+        "l_1(omega) and whether W_m of Eq. 38 bounds it"),
+}
+
+MODAL_AXES = ("lambdas", "normalisation", "beam_data", "payload_term")
+PLANT_AXES = ("plant_parameters",) + MODAL_AXES + ("damping",)
+UNCERTAINTY_AXES = PLANT_AXES + ("relative_error",)
+ALL_AXES = tuple(AXES)
+
+
+def option_text(axis, option):
+    """Description of an option (damping values are described generically)."""
+    if axis == "damping":
+        return "zeta = 0, as printed" if float(option) == 0 else f"modal damping zeta = {float(option):g}"
+    return AXES[axis].options[option]
+
+
+def _product(readings, axes):
+    keys = list(axes)
+    return [dict(zip(keys, combo)) for combo in product(*(readings[k] for k in keys))]
+
+
+def modal_readings(readings):
+    """Every combination of the modal axes configured in ``readings``."""
+    return _product(readings, MODAL_AXES)
+
+
+def plant_readings(readings):
+    """Plant readings: printed parameters (modal axes irrelevant, ``"*"``) and, if
+    configured, computed parameters under every modal reading; times damping."""
+    out = []
+    for pp in readings["plant_parameters"]:
+        modal = ([{a: ANY for a in MODAL_AXES}] if pp == "printed" else modal_readings(readings))
+        for m in modal:
+            for z in readings["damping"]:
+                out.append({"plant_parameters": pp, **m, "damping": z})
+    return out
+
+
+def uncertainty_readings(readings):
+    """Plant readings times the relative-error forms."""
+    return [{**p, "relative_error": r} for p in plant_readings(readings)
+            for r in readings["relative_error"]]
+
+
+def baseline(readings):
+    """The literal reading: the first configured option of every axis."""
+    return {a: readings[a][0] for a in ALL_AXES}
+
+
+def label(reading):
+    """Human-readable label, e.g. ``"lambdas=exact, damping=0.02"``; ``"—"`` if none apply."""
+    parts = [f"{k}={_fmt(v)}" for k, v in reading.items() if k in AXES and str(v) != ANY]
+    return ", ".join(parts) if parts else "—"
+
+
+def _fmt(v):
+    return f"{float(v):g}" if isinstance(v, float) else str(v)
+
+
+def axis_values(reading):
+    """The reading's axis options as the text stored in tables (``0.02``, ``exact``, ``*``)."""
+    return {a: _fmt(v) for a, v in reading.items() if a in AXES}
+
+
+def matches(row, reading):
+    """Whether a table row's axis columns agree with ``reading`` ("*" matches anything)."""
+    return all(str(row[a]) in (ANY, _fmt(reading[a])) for a in reading if a in row)

@@ -1,0 +1,78 @@
+"""Table conventions shared by the stages: the long ``quantities`` format.
+
+One row per (quantity, index, reading): ``value`` holds numbers (NaN for
+text), ``text`` holds categories and truth values, ``evidence`` says what the
+number rests on (a pole, a band, a bound). Reading axes that do not affect a
+row are ``"*"``.
+"""
+
+import math
+import os
+import tempfile
+from pathlib import Path
+
+import pandas as pd
+
+from .readings import ALL_AXES, ANY, _fmt
+
+QUANTITY_COLUMNS = ("quantity", "index") + ALL_AXES + ("value", "text", "evidence")
+
+
+def quantity_row(quantity, value, reading=None, index=0, evidence=""):
+    """One row of a quantities table.
+
+    Parameters
+    ----------
+    quantity : str
+        Name referenced by registry entries (``replicated.quantity``).
+    value : float, bool or str
+        Numbers go to ``value``; booleans and text to ``text``.
+    reading : dict, optional
+        Axis options this value was computed under; missing axes are ``"*"``.
+    index : int
+        E.g. the mode number; 0 when not indexed.
+    evidence : str
+        What the value rests on.
+    """
+    reading = reading or {}
+    row = {"quantity": quantity, "index": int(index)}
+    for a in ALL_AXES:
+        row[a] = _fmt(reading[a]) if a in reading and str(reading[a]) != ANY else ANY
+    if isinstance(value, bool):
+        row["value"], row["text"] = math.nan, "true" if value else "false"
+    elif isinstance(value, str):
+        row["value"], row["text"] = math.nan, value
+    else:
+        row["value"], row["text"] = float(value), ""
+    row["evidence"] = evidence
+    return row
+
+
+def quantities_frame(rows):
+    """A quantities DataFrame with the standard columns, in order."""
+    return pd.DataFrame(list(rows), columns=list(QUANTITY_COLUMNS))
+
+
+def read_quantities(path):
+    """Read a quantities table, keeping the axis columns as text."""
+    df = pd.read_csv(path, dtype={a: str for a in ALL_AXES} | {"text": str, "evidence": str},
+                     keep_default_na=False, na_values={"value": ["", "nan", "NaN"]})
+    return df
+
+
+def write_table(df, path):
+    """Write a CSV atomically: a temporary file in the same folder, then rename.
+
+    A crash mid-write leaves no partial table at ``path``.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", newline="") as fh:
+            df.to_csv(fh, index=False, float_format="%.12g")
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
