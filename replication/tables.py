@@ -71,6 +71,9 @@ def write_table(df, path):
     try:
         with os.fdopen(fd, "w", newline="") as fh:
             df.to_csv(fh, index=False, float_format="%.12g")
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):

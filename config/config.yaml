@@ -1,0 +1,23 @@
+# Full replication. Keys and allowed values: replication/config.schema.yaml.
+# Published numbers are not configured here: they live in replication/registry.yaml.
+readings:
+  lambdas: [printed, exact]
+  normalisation: [closed_form, renormalised]
+  beam_data: [printed, derived]
+  payload_term: [printed, tip_mass]
+  plant_parameters: [printed, computed]
+  damping: [0.0, 0.005, 0.02]
+  relative_error: [elementwise, sigma]
+model:
+  payload_mass: null        # null: the paper's 0.25 kg
+  uncertainty_box: null     # null: the paper's 25 %
+  steel_density: 7850.0     # kg/m^3; the paper says only "steel"
+weights:
+  W_u: 1.0                  # not given by the paper (Eq. 28)
+grid:
+  w_min: 0.01
+  w_max: 10000.0
+  n_points: 2000
+  n_dense: 24
+comparison:
+  rel_tol: 0.02

@@ -1,0 +1,12 @@
+# Smoke configuration: few readings and a coarse grid (seconds instead of a minute).
+readings:
+  lambdas: [printed, exact]
+  normalisation: [closed_form]
+  beam_data: [printed]
+  payload_term: [printed]
+  plant_parameters: [printed, computed]
+  damping: [0.0, 0.02]
+  relative_error: [elementwise]
+grid:
+  n_points: 300
+  n_dense: 6

@@ -1,0 +1,107 @@
+"""Evaluate every registry claim against the stage tables: ``results/claims.csv``.
+
+One row per claim and reading. A claim is evaluated under every reading its
+stage recorded for its quantity (see :mod:`replication.readings`); the status
+of each row comes from :func:`replication.compare.compare`.
+"""
+
+import math
+
+import pandas as pd
+
+from .compare import DEFAULT_REL_TOL, compare
+from .readings import ALL_AXES, ANY, axis_values, label
+
+CLAIM_COLUMNS = ("id", "location", "quantity", "reading", "published", "replicated", "unit",
+                 "status", "rule", "kind", "stage", "abs_error", "rel_error", "reason",
+                 "evidence", "note") + ALL_AXES
+
+
+def _replicated_value(row, rule):
+    if rule in ("digits", "at_most", "below"):
+        v = row["value"]
+        if isinstance(v, float) and math.isnan(v):
+            raise ValueError(f"quantity {row['quantity']!r}: expected a number, got text {row['text']!r}")
+        return float(v)
+    return row["text"]
+
+
+def _row(entry, reading_axes, comparison, evidence):
+    axes = {a: reading_axes.get(a, ANY) for a in ALL_AXES}
+    return {"id": entry.id, "location": entry.location, "quantity": entry.quantity,
+            "reading": label(axes), "published": "" if entry.published is None else entry.published,
+            "replicated": comparison.replicated, "unit": entry.unit, "status": comparison.status,
+            "rule": entry.rule, "kind": entry.kind, "stage": entry.stage or "",
+            "abs_error": comparison.abs_error, "rel_error": comparison.rel_error,
+            "reason": comparison.reason, "evidence": evidence,
+            "note": entry.missing or entry.note or "", **axes}
+
+
+def evaluate_claims(registry, quantities, rel_tol=DEFAULT_REL_TOL):
+    """Compare every non-input registry entry with the replicated quantities.
+
+    Parameters
+    ----------
+    registry : sequence of replication.registry.Entry
+    quantities : dict
+        Stage name -> that stage's quantities DataFrame; a stage absent here
+        does not exist yet and its claims are ``pending``.
+    rel_tol : float
+        Default relative tolerance of the ``close`` status.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns :data:`CLAIM_COLUMNS`.
+
+    Raises
+    ------
+    ValueError
+        If an existing stage has no row for a claim's quantity (a registry or
+        stage error, never silently pending).
+    """
+    rows = []
+    for e in registry:
+        if e.is_input:
+            continue
+        tol = e.tolerance or rel_tol
+        table = quantities.get(e.stage)
+        if table is None:
+            rows.append(_row(e, {}, compare(e.published, None, e.rule, tol, available=False), ""))
+            continue
+        index = int(e.replicated.get("index", 0))
+        sel = table[(table["quantity"] == e.replicated["quantity"]) & (table["index"] == index)]
+        if sel.empty:
+            raise ValueError(f"claim {e.id!r}: stage {e.stage!r} has no quantity "
+                             f"{e.replicated['quantity']!r} with index {index}")
+        for _, q in sel.iterrows():
+            reading = {a: str(q[a]) for a in ALL_AXES}
+            value = _replicated_value(q, e.rule) if e.published is not None else (
+                q["value"] if q["text"] == "" else q["text"])
+            if e.published is None:
+                c = compare(None, value, e.rule, tol)
+                c = type(c)(c.status, f"{value:g}" if isinstance(value, float) else str(value),
+                            reason="the paper does not give this value; shown is the project's choice")
+            else:
+                c = compare(e.published, value, e.rule, tol)
+            rows.append(_row(e, reading, c, q["evidence"]))
+    return pd.DataFrame(rows, columns=list(CLAIM_COLUMNS))
+
+
+def literal_rows(claims, baseline_reading):
+    """The row of each claim under the literal reading (first option of every axis).
+
+    A row matches when each of its axes is ``"*"`` or the baseline option.
+    """
+    base = axis_values(baseline_reading)
+    mask = pd.Series(True, index=claims.index)
+    for a in ALL_AXES:
+        mask &= claims[a].astype(str).isin([ANY, base[a]])
+    return claims[mask].drop_duplicates("id")
+
+
+def status_counts(claims):
+    """Counts of each status (all six, zeros included) in ``claims``."""
+    from .compare import STATUSES
+    counts = claims["status"].value_counts()
+    return {s: int(counts.get(s, 0)) for s in STATUSES}

@@ -1,0 +1,142 @@
+"""The HTML report (``report/index.html``): scoreboard, claims, figures,
+readings and provenance, rendered with jinja2 from the claims table."""
+
+import base64
+import datetime as _dt
+import html
+import importlib.metadata as _md
+import platform
+import subprocess
+from pathlib import Path
+
+import jinja2
+import pandas as pd
+import yaml
+
+from .claims import literal_rows, status_counts
+from .compare import DEFAULT_REL_TOL, STATUSES
+from .readings import AXES, ALL_AXES, ANY, baseline, option_text
+
+TEMPLATE_DIR = Path(__file__).with_name("templates")
+PACKAGES = ("numpy", "scipy", "control", "slycot", "matplotlib", "pandas", "jinja2", "snakemake")
+
+#: The paper's captions of the figures this project replicates.
+CAPTIONS = {
+    "fig06": "Figure 6. Relative errors |(G_p - G)/G| for 2^6 perturbed plants.",
+    "fig06_envelope": "Figure 6 (envelope). l_1(omega) under each damping and relative-error "
+                      "reading, against |W_m| of Eq. 38.",
+}
+
+
+def versions():
+    """Installed versions of the packages the replication depends on."""
+    out = {"python": platform.python_version()}
+    for p in PACKAGES:
+        try:
+            out[p] = _md.version(p)
+        except _md.PackageNotFoundError:
+            out[p] = "not installed"
+    return out
+
+
+def git_commit(path="."):
+    """The commit of the working tree at ``path`` (with ``-dirty``), or ``"unknown"``."""
+    try:
+        rev = subprocess.run(["git", "-C", str(path), "rev-parse", "HEAD"], capture_output=True,
+                             text=True, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(path), "status", "--porcelain", "--", "replication",
+                                "workflow", "Snakefile", "config"], capture_output=True, text=True).stdout
+        return rev + ("-dirty" if dirty.strip() else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def _data_uri(path):
+    data = Path(path).read_bytes()
+    return "data:image/png;base64," + base64.b64encode(data).decode("ascii")
+
+
+def axis_effects(claims, config):
+    """For each axis, the claims whose status differs between its options.
+
+    Returns
+    -------
+    dict
+        axis -> list of (claim id, {option: sorted statuses}).
+    """
+    out = {}
+    for a in ALL_AXES:
+        effects = []
+        rows = claims[claims[a].astype(str) != ANY]
+        for cid, grp in rows.groupby("id", sort=False):
+            by_opt = {o: sorted(set(g["status"])) for o, g in grp.groupby(a)}
+            if len(by_opt) > 1 and len({tuple(v) for v in by_opt.values()}) > 1:
+                effects.append((cid, by_opt))
+        out[a] = effects
+    return out
+
+
+def build_context(claims, registry, config, figures, commit="unknown", generated=None):
+    """Everything the template shows.
+
+    Parameters
+    ----------
+    claims : pandas.DataFrame
+        ``results/claims.csv``.
+    registry : sequence of Entry
+    config : dict
+        Validated configuration.
+    figures : dict
+        Figure key -> PNG path.
+    """
+    claims = claims.fillna("")
+    base = baseline(config["readings"])
+    literal = literal_rows(claims, base)
+    summary = []
+    for e in registry:
+        if e.is_input:
+            continue
+        rows = claims[claims["id"] == e.id]
+        lit = literal[literal["id"] == e.id].iloc[0]
+        across = rows["status"].value_counts()
+        summary.append({
+            "id": e.id, "location": e.location, "quantity": e.quantity, "unit": e.unit,
+            "published": lit["published"] if e.published is not None else "not given",
+            "replicated": lit["replicated"], "status": lit["status"], "reason": lit["reason"],
+            "evidence": lit["evidence"], "note": lit["note"], "stage": e.stage,
+            "across": [(s, int(across[s])) for s in STATUSES if s in across],
+            "n_readings": len(rows),
+            "rows": rows.to_dict("records"),
+        })
+    readings = []
+    effects = axis_effects(claims, config)
+    for a in ALL_AXES:
+        ax = AXES[a]
+        readings.append({"name": a, "question": ax.question, "affects": ax.affects,
+                         "options": [(str(o), option_text(a, o), i == 0)
+                                     for i, o in enumerate(config["readings"][a])],
+                         "effects": effects[a]})
+    inputs = [e for e in registry if e.is_input]
+    return {
+        "title": "Replication report",
+        "paper": ("Design and Development of a μ-Synthesis Controller for a Flexible Robotic "
+                  "Manipulator, Modelled as a Rotating Euler-Bernoulli Beam"),
+        "literal_counts": status_counts(literal),
+        "all_counts": status_counts(claims),
+        "n_claims": len(summary), "n_rows": len(claims), "statuses": STATUSES,
+        "summary": summary, "inputs": inputs, "readings": readings,
+        "rel_tol": config["comparison"]["rel_tol"],
+        "figures": [{"key": k, "caption": CAPTIONS.get(k, k), "src": _data_uri(p)}
+                    for k, p in figures.items()],
+        "versions": versions(), "commit": commit,
+        "config": yaml.safe_dump(config, sort_keys=False),
+        "generated": generated or _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+    }
+
+
+def render_report(context):
+    """Render ``report.html.j2`` with ``context``; returns the HTML text."""
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(TEMPLATE_DIR),
+                             autoescape=jinja2.select_autoescape(["html", "j2"]),
+                             undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True)
+    return env.get_template("report.html.j2").render(**context)

@@ -1,0 +1,18 @@
+from replication.stages import AVAILABLE
+
+
+rule claims:
+    """Every registry claim beside its replicated value, with a computed status."""
+    input:
+        registry=REGISTRY,
+        quantities=expand("results/{stage}/quantities.csv", stage=AVAILABLE),
+        code=CORE + pkg("claims.py", "compare.py"),
+    output:
+        claims="results/claims.csv",
+    params:
+        stages=list(AVAILABLE),
+        comparison=config["comparison"],
+    log:
+        "results/logs/claims.log",
+    script:
+        "../scripts/claims.py"

@@ -1,0 +1,16 @@
+rule report:
+    """The HTML report: scoreboard, claims, figures, readings, provenance."""
+    input:
+        registry=REGISTRY,
+        claims="results/claims.csv",
+        figures=["figures/fig06.png", "figures/fig06_envelope.png"],
+        code=pkg("report.py", "claims.py", "readings.py", "templates/report.html.j2"),
+    output:
+        html="report/index.html",
+    params:
+        config=config,
+        basedir=workflow.basedir,
+    log:
+        "results/logs/report.log",
+    script:
+        "../scripts/report.py"

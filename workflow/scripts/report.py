@@ -1,0 +1,24 @@
+"""Thin adapter: rule `report`."""
+import os
+from pathlib import Path
+
+import pandas as pd
+
+from replication.config import validate_config
+from replication.readings import ALL_AXES
+from replication.registry import load_registry
+from replication.report import build_context, git_commit, render_report
+
+inp, out, p = snakemake.input, snakemake.output, snakemake.params  # noqa: F821
+claims = pd.read_csv(inp.claims, dtype={a: str for a in ALL_AXES} | {"published": str, "replicated": str},
+                     keep_default_na=False)
+figures = {Path(f).stem: f for f in inp.figures}
+ctx = build_context(claims, load_registry(inp.registry), validate_config(dict(p.config)), figures,
+                    commit=git_commit(p.basedir))
+html = render_report(ctx)
+tmp = Path(out.html).with_name(".index.html.tmp")
+tmp.parent.mkdir(parents=True, exist_ok=True)
+tmp.write_text(html, encoding="utf-8")
+os.replace(tmp, out.html)
+with open(snakemake.log[0], "w") as fh:  # noqa: F821
+    fh.write(f"report: {out.html}\n")
