@@ -68,12 +68,16 @@ def _entry_zero_frequencies(p):
 def sigma_max_stack(E):
     """Largest singular value of a stack of matrices (last two axes); 2 x 2 in closed form.
 
-    For 2 x 2, sigma-bar^2 = (f + sqrt(f^2 - 4 |det E|^2)) / 2 with f = ||E||_F^2.
+    For 2 x 2, sigma-bar^2 is the largest eigenvalue of E E^H = [[p, q], [q*, r]],
+    (p + r)/2 + sqrt(((p - r)/2)^2 + |q|^2): a sum of squares under the root, so
+    no cancellation when the two singular values are nearly equal.
     """
     if E.shape[-2:] == (2, 2):
-        f = np.sum(np.abs(E) ** 2, axis=(-2, -1))
-        det = np.abs(E[..., 0, 0] * E[..., 1, 1] - E[..., 0, 1] * E[..., 1, 0])
-        return np.sqrt(0.5 * (f + np.sqrt(np.maximum(f * f - 4.0 * det * det, 0.0))))
+        a, b, c, d = E[..., 0, 0], E[..., 0, 1], E[..., 1, 0], E[..., 1, 1]
+        p = np.abs(a) ** 2 + np.abs(b) ** 2
+        r = np.abs(c) ** 2 + np.abs(d) ** 2
+        q = a * np.conj(c) + b * np.conj(d)
+        return np.sqrt(0.5 * (p + r) + np.hypot(0.5 * (p - r), np.abs(q)))
     return np.linalg.svd(E, compute_uv=False)[..., 0]
 
 
@@ -88,7 +92,7 @@ def relative_errors(nominal, perturbed, omega, form="elementwise", responses=Non
         Frequencies [rad/s].
     form : {"elementwise", "sigma"}
         ``"elementwise"``: |G_p,ij / G_ij - 1| for every entry;
-        ``"sigma"``: sigma-bar(G^-1 G_p - I) = sigma-bar(A(s) A_p(s)^-1 - I).
+        ``"sigma"``: sigma-bar(G^-1 G_p - I) = sigma-bar((A(s) - A_p(s)) G_p(s)).
 
     responses : numpy.ndarray, optional
         G_p(j omega) of ``perturbed`` from :func:`replication.plant.freqresp_many`,
@@ -109,8 +113,11 @@ def relative_errors(nominal, perturbed, omega, form="elementwise", responses=Non
         with np.errstate(divide="ignore", invalid="ignore"):
             out = np.abs(Gp / G[None] - 1.0)
         return np.nan_to_num(out, nan=np.inf)
-    A = np.moveaxis(polynomial_matrix(nominal, 1j * omega), -1, 0)          # G^-1, (F, n, n)
-    E = A[None] @ np.moveaxis(Gp, -1, 1) - np.eye(nominal.n_modes)          # (P, F, n, n)
+    # G^-1 G_p - I = (A - A_p) G_p, which avoids the cancellation of A A_p^-1 - I.
+    s = 1j * omega
+    A = np.moveaxis(polynomial_matrix(nominal, s), -1, 0)                    # (F, n, n)
+    Ap = np.array([np.moveaxis(polynomial_matrix(p, s), -1, 0) for p in perturbed])
+    E = (A[None] - Ap) @ np.moveaxis(Gp, -1, 1)                              # (P, F, n, n)
     return sigma_max_stack(E)[:, None, None, :]
 
 

@@ -1,0 +1,91 @@
+"""The workflow end to end in a temporary directory, and bad input at the command line."""
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from replication.readings import ALL_AXES
+from replication.registry import load_registry
+from replication.stages import AVAILABLE
+
+REPO = Path(__file__).resolve().parent.parent
+FAST = REPO / "config" / "fast.yaml"
+
+
+def replicate(cwd, *args):
+    return subprocess.run([sys.executable, "-m", "replication.cli", *args], cwd=cwd,
+                          capture_output=True, text=True, timeout=900)
+
+
+@pytest.mark.parametrize("override, key", [
+    ("model.payload_mass=-0.25", "model.payload_mass"),
+    ("model.uncertainty_box=1.0", "model.uncertainty_box"),
+    ("readings.lambdas=[rounded]", "readings.lambdas"),
+])
+def test_bad_input_exits_nonzero_with_one_line_and_no_output(tmp_path, override, key):
+    r = replicate(tmp_path, "--configfile", str(FAST), "--config", override)
+    assert r.returncode == 2
+    lines = [l for l in r.stderr.splitlines() if l.strip()]
+    assert len(lines) == 1 and key in lines[0], r.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_unknown_config_file(tmp_path):
+    r = replicate(tmp_path, "--configfile", str(tmp_path / "nope.yaml"))
+    assert r.returncode == 2 and "nope.yaml" in r.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_help():
+    r = replicate(REPO, "--help")
+    assert r.returncode == 0 and "replicate" in r.stdout
+
+
+@pytest.mark.slow
+def test_workflow_end_to_end(tmp_path):
+    cfg = tmp_path / "fast.yaml"
+    shutil.copy(FAST, cfg)
+    dry = replicate(tmp_path, "--configfile", str(cfg), "-n", "--cores", "2")
+    assert dry.returncode == 0, dry.stderr[-2000:]
+    for rule in ("modal", "plants", "uncertainty", "claims", "report"):
+        assert f"rule {rule}:" in dry.stdout + dry.stderr
+    assert not (tmp_path / "results").exists()
+
+    run = replicate(tmp_path, "--configfile", str(cfg), "--cores", "2")
+    assert run.returncode == 0, run.stderr[-3000:]
+    assert "Report:" in run.stdout
+    html = (tmp_path / "report" / "index.html").read_text()
+    claims = pd.read_csv(tmp_path / "results" / "claims.csv", dtype={a: str for a in ALL_AXES},
+                         keep_default_na=False)
+    registry = load_registry()
+    compared = {e.id: e for e in registry if not e.is_input}
+    assert set(claims["id"]) == set(compared)
+    for e in registry:
+        assert e.id in html
+    # pending only where the stage belongs to a later issue
+    for _, row in claims.iterrows():
+        e = compared[row["id"]]
+        if row["status"] == "pending":
+            assert e.stage not in AVAILABLE, row["id"]
+        else:
+            assert e.stage in AVAILABLE or e.published is None, row["id"]
+    # the readings of config/fast.yaml: two lambda options give two rows for Eq. 31
+    assert set(claims.loc[claims["id"] == "eq31.beta1", "lambdas"]) == {"printed", "exact"}
+    for stem in ("fig06", "fig06_envelope"):
+        for ext in ("png", "svg"):
+            assert (tmp_path / "figures" / f"{stem}.{ext}").stat().st_size > 1000
+
+    again = replicate(tmp_path, "--configfile", str(cfg), "-n", "--cores", "2")
+    assert again.returncode == 0
+    assert "Nothing to be done" in again.stdout + again.stderr
+
+    # A changed choice reruns its stage and what depends on it, not the upstream ones.
+    changed = replicate(tmp_path, "--configfile", str(cfg), "--config", "weights.W_u=2.0", "-n",
+                        "--cores", "2")
+    out = changed.stdout + changed.stderr
+    assert "rule uncertainty:" in out and "rule claims:" in out
+    assert "rule modal:" not in out and "rule plants:" not in out
