@@ -67,7 +67,7 @@ def evaluate_claims(registry, quantities, rel_tol=DEFAULT_REL_TOL):
         tol = e.tolerance or rel_tol
         table = quantities.get(e.stage)
         if table is None:
-            rows.append(_row(e, {}, compare(e.published, None, e.rule, tol, available=False), ""))
+            rows.append(_row(e, {}, compare(e.published, None, e.rule, tol, available=False, stage=e.stage), ""))
             continue
         index = int(e.replicated.get("index", 0))
         sel = table[(table["quantity"] == e.replicated["quantity"]) & (table["index"] == index)]

@@ -77,7 +77,7 @@ def _fmt(value, decimals):
     return f"{value:.{decimals + 2}f}" if math.isfinite(value) else str(value)
 
 
-def compare(published, replicated, rule, rel_tol=DEFAULT_REL_TOL, available=True):
+def compare(published, replicated, rule, rel_tol=DEFAULT_REL_TOL, available=True, stage=None):
     """Status of a replicated value against a published one.
 
     Parameters
@@ -92,6 +92,8 @@ def compare(published, replicated, rule, rel_tol=DEFAULT_REL_TOL, available=True
         Relative tolerance of ``close`` for the ``digits`` rule.
     available : bool
         Whether the stage that computes the value exists.
+    stage : str, optional
+        Name of that stage, for the reason of a ``pending`` status.
 
     Returns
     -------
@@ -110,7 +112,8 @@ def compare(published, replicated, rule, rel_tol=DEFAULT_REL_TOL, available=True
     if published is None:
         return Comparison("not-determinable", shown, reason="the paper does not give this value")
     if not available or replicated is None or (isinstance(replicated, float) and math.isnan(replicated)):
-        return Comparison("pending", shown, reason="its stage has not computed it yet")
+        where = f"stage {stage!r}" if stage else "its stage"
+        return Comparison("pending", shown, reason=f"{where} has not computed it yet")
 
     if rule == "category":
         ok = str(replicated).strip().lower() == str(published).strip().lower()

@@ -1,5 +1,6 @@
 """The workflow end to end in a temporary directory, and bad input at the command line."""
 
+import re
 import shutil
 import subprocess
 import sys
@@ -14,6 +15,18 @@ from replication.stages import AVAILABLE
 
 REPO = Path(__file__).resolve().parent.parent
 FAST = REPO / "config" / "fast.yaml"
+
+
+def _rule_inputs(text):
+    """Rule name -> its ``input:`` line, from Snakemake's dry-run listing."""
+    out, rule = {}, None
+    for line in text.splitlines():
+        m = re.match(r"^(?:local)?rule (\w+):", line.strip())
+        if m:
+            rule = m.group(1)
+        elif rule and line.strip().startswith("input:"):
+            out[rule] = line
+    return out
 
 
 def replicate(cwd, *args):
@@ -51,9 +64,16 @@ def test_workflow_end_to_end(tmp_path):
     shutil.copy(FAST, cfg)
     dry = replicate(tmp_path, "--configfile", str(cfg), "-n", "--cores", "2")
     assert dry.returncode == 0, dry.stderr[-2000:]
+    text = dry.stdout + dry.stderr
     for rule in ("modal", "plants", "uncertainty", "claims", "report"):
-        assert f"rule {rule}:" in dry.stdout + dry.stderr
+        assert f"rule {rule}:" in text
     assert not (tmp_path / "results").exists()
+    # Each rule lists the package modules it uses, and not those of other stages.
+    inputs = _rule_inputs(text)
+    assert "replication/modal.py" in inputs["modal"] and "replication/uncertainty.py" not in inputs["modal"]
+    assert "replication/stages/uncertainty.py" in inputs["uncertainty"]
+    assert "replication/compare.py" in inputs["claims"]
+    assert "replication/templates/report.html.j2" in inputs["report"]
 
     run = replicate(tmp_path, "--configfile", str(cfg), "--cores", "2")
     assert run.returncode == 0, run.stderr[-3000:]
@@ -66,6 +86,10 @@ def test_workflow_end_to_end(tmp_path):
     assert set(claims["id"]) == set(compared)
     for e in registry:
         assert e.id in html
+    # the scoreboard's literal counts add up to one row per compared claim
+    counts = dict(re.findall(r'data-count="([a-z-]+)">(\d+)<', html))
+    assert sum(int(v) for v in counts.values()) == len(compared)
+    assert html.count('class="claim-row"') == len(compared)
     # pending only where the stage belongs to a later issue
     for _, row in claims.iterrows():
         e = compared[row["id"]]
