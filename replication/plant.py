@@ -121,6 +121,13 @@ def plant_ss(params):
     return control.ss(A, B, Cm, np.zeros((n, n)))
 
 
+def _polynomial_entries(params):
+    """A(s) of Eq. 18 as nested lists of coefficient arrays [s^2, s, 1]."""
+    M, C, K = params.matrices()
+    n = params.n_modes
+    return [[np.array([M[i, j], C[i, j], K[i, j]]) for j in range(n)] for i in range(n)]
+
+
 def _poly_det(P):
     """Determinant of a square matrix of numpy polynomial coefficient arrays (high first)."""
     n = len(P)
@@ -144,9 +151,8 @@ def plant_tf(params):
     -------
     control.TransferFunction
     """
-    M, C, K = params.matrices()
+    P = _polynomial_entries(params)
     n = params.n_modes
-    P = [[np.array([M[i, j], C[i, j], K[i, j]]) for j in range(n)] for i in range(n)]
     D = np.trim_zeros(_poly_det(P), "f")
     num = [[None] * n for _ in range(n)]
     for i in range(n):
@@ -161,10 +167,7 @@ def plant_tf(params):
 
 def characteristic_polynomial(params):
     """D(s) = det A(s) of Eq. 20 (coefficients, highest power first)."""
-    M, C, K = params.matrices()
-    n = params.n_modes
-    P = [[np.array([M[i, j], C[i, j], K[i, j]]) for j in range(n)] for i in range(n)]
-    return np.trim_zeros(_poly_det(P), "f")
+    return np.trim_zeros(_poly_det(_polynomial_entries(params)), "f")
 
 
 def poles(params):
