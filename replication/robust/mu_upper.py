@@ -171,6 +171,10 @@ def _dg_layout(structure):
     return layout
 
 
+_LOG_LIMIT = 25.0   # |log| of the X entries
+_G_LIMIT = 1e6      # |G| entries
+
+
 def _build(params, layout, n):
     X = np.eye(n, dtype=complex)
     G = np.zeros((n, n), dtype=complex)
@@ -178,6 +182,7 @@ def _build(params, layout, n):
     for kind, s, count in layout:
         k = s.stop - s.start
         chunk = params[p:p + count]
+        chunk = np.clip(chunk, -_LOG_LIMIT, _LOG_LIMIT) if kind != "g" else np.clip(chunk, -_G_LIMIT, _G_LIMIT)
         p += count
         if kind == "xs":
             X[s, s] = np.exp(chunk[0]) * np.eye(k) if count else np.eye(k)
@@ -229,10 +234,17 @@ def dg_scaling(Ms, structure, max_iter=200):
 
         def f(p):
             X, G = _build(p, layout, n)
-            Xi = np.linalg.inv(X)
-            D = np.conj(X.T) @ X
-            H = np.conj(Xi.T) @ (np.conj(M.T) @ D @ M + 1j * (G @ M - np.conj(M.T) @ G)) @ Xi
-            return np.linalg.eigvalsh(0.5 * (H + np.conj(H.T)))[-1]
+            try:
+                Xi = np.linalg.inv(X)
+            except np.linalg.LinAlgError:
+                return np.inf
+            with np.errstate(over="ignore", invalid="ignore"):
+                D = np.conj(X.T) @ X
+                H = np.conj(Xi.T) @ (np.conj(M.T) @ D @ M + 1j * (G @ M - np.conj(M.T) @ G)) @ Xi
+                H = 0.5 * (H + np.conj(H.T))
+            if not np.all(np.isfinite(H)):
+                return np.inf
+            return np.linalg.eigvalsh(H)[-1]
 
         best = None
         for start in ([p0, np.zeros(n_par)] if k else [np.zeros(n_par)]):
@@ -241,7 +253,7 @@ def dg_scaling(Ms, structure, max_iter=200):
             else:
                 r = minimize(f, start, method="BFGS", options={"maxiter": max_iter, "gtol": 1e-9})
                 r2 = minimize(f, r.x, method="Nelder-Mead",
-                              options={"maxiter": 20 * max_iter, "xatol": 1e-10, "fatol": 1e-12})
+                              options={"maxiter": 100 * n_par, "xatol": 1e-10, "fatol": 1e-12})
                 res_x = r2.x if r2.fun <= r.fun else r.x
             val = f(res_x)
             if best is None or val < best[0]:
