@@ -1,10 +1,22 @@
 """Robust-control engine: mu bounds, H-infinity and DK-iteration synthesis,
 uncertainty covers, controller reduction (MATLAB names where MATLAB has them).
 
-Frequency data are shaped (outputs, inputs, nfreq).
+Frequency data are shaped (outputs, inputs, nfreq). The controller convention is
+SLICOT's: u = K y, closed loop F_L(P, K) (App. A of the paper).
 """
 
+from .dk import MusynResult, musyn
+from .fitmag import MagnitudeFit, fit_magnitude
+from .hinf import HinfError, HinfResult, hinfsyn
+from .lti import freqresp, hinfnorm, invariant_zeros, is_stable, lft_lower, lft_upper
 from .mu import MuResult, mussv
+from .reduce import ReductionResult, reduce
 from .structure import Block, BlockStructure
+from .ucover import UcoverResult, relative_error, ucover
 
-__all__ = ["Block", "BlockStructure", "MuResult", "mussv"]
+lft = lft_lower
+
+__all__ = ["Block", "BlockStructure", "HinfError", "HinfResult", "MagnitudeFit", "MuResult",
+           "MusynResult", "ReductionResult", "UcoverResult", "fit_magnitude", "freqresp", "hinfnorm",
+           "hinfsyn", "invariant_zeros", "is_stable", "lft", "lft_lower", "lft_upper", "musyn",
+           "mussv", "reduce", "relative_error", "ucover"]

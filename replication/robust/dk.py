@@ -1,0 +1,177 @@
+"""``musyn``: mu-synthesis by DK-iteration.
+
+Each iteration: K-step (H-infinity synthesis on the D-scaled plant), mu
+analysis of the unscaled closed loop N = F_L(P, K) on a frequency grid,
+D-scale fit (stable, minimum-phase, biproper, order chosen by fit quality),
+new scaled plant. The loop stops when the peak of the mu upper bound stops
+improving and returns the best iterate.
+"""
+
+import time
+from dataclasses import dataclass
+
+import control
+import numpy as np
+import pandas as pd
+
+from .fitmag import fit_magnitude
+from .hinf import hinfsyn
+from .lti import freqresp, lft_lower, ssdata
+from .mu import mussv
+from .structure import BlockStructure
+
+HISTORY_COLUMNS = ("iteration", "gamma", "peak_mu", "peak_omega", "d_order", "k_order", "seconds")
+
+
+@dataclass(frozen=True)
+class MusynResult:
+    """Result of :func:`musyn`.
+
+    Attributes
+    ----------
+    K : control.StateSpace
+        Best controller found (u = K y).
+    CL : control.StateSpace
+        F_L(P, K).
+    peak_mu : float
+        Peak over ``omega`` of the mu upper bound of CL.
+    mu : replication.robust.MuResult
+        The mu sweep of CL on ``omega``.
+    history : pandas.DataFrame
+        One row per iteration: ``iteration, gamma, peak_mu, peak_omega,
+        d_order, k_order, seconds``.
+    dscales : tuple of control.TransferFunction
+        The D-scales used for the best controller (one per block, last = 1).
+    omega : numpy.ndarray
+    best_iteration : int
+    """
+
+    K: control.StateSpace
+    CL: control.StateSpace
+    peak_mu: float
+    mu: object
+    history: pd.DataFrame
+    dscales: tuple
+    omega: np.ndarray
+    best_iteration: int
+
+
+def _diag(systems):
+    """Block-diagonal state space of SISO systems."""
+    out = None
+    for s in systems:
+        s = control.ss(s)
+        out = s if out is None else control.append(out, s)
+    return out
+
+
+def _scaled_plant(P, dscales, structure, nmeas, ncon):
+    """diag(D_L, I) P diag(D_R^-1, I): D_L repeats d_i on block i's z rows (cols of
+    Delta_i), D_R on its w columns (rows of Delta_i)."""
+    left = [d for d, b in zip(dscales, structure.blocks) for _ in range(b.cols)]
+    right = [1 / d for d, b in zip(dscales, structure.blocks) for _ in range(b.rows)]
+    one = control.tf([1.0], [1.0])
+    L = _diag(left + [one] * nmeas)
+    R = _diag(right + [one] * ncon)
+    PD = L * P * R
+    return control.ss(*ssdata(PD))
+
+
+def _block_scalings(mu, structure):
+    """d_i(omega) / d_last(omega) from the certificate scalings of a mu sweep."""
+    X = mu.D                                    # (n, n, F) padded square
+    d = np.array([np.abs(X[s.start, s.start, :]) for s in structure.slices()])
+    return d / d[-1]
+
+
+def musyn(P, nmeas, ncon, blk, omega, max_iter=8, d_order_max=4, fit_tol=0.05, rtol=0.005,
+          verbose=True, **hinf_options):
+    """Mu-synthesis by DK-iteration, like MATLAB's ``musyn``.
+
+    Parameters
+    ----------
+    P : control.StateSpace
+        Generalised plant, inputs [w; u], outputs [z; y]; the closed loop
+        N = F_L(P, K) maps w -> z with w = Delta z.
+    nmeas, ncon : int
+    blk : array_like
+        MATLAB BlockStructure of Delta (uncertainty and performance blocks, in
+        the order of N's inputs and outputs). Full blocks and unrepeated scalars;
+        real scalars are scaled like complex ones in the K-step.
+    omega : array_like
+        Grid [rad/s] for mu analysis and D-fits; resolve the resonances.
+    max_iter : int
+    d_order_max : int
+        Highest D-scale order tried; the smallest order whose fit is within
+        ``fit_tol`` decades (max over omega, weighted to the mu peak) is used.
+    rtol : float
+        Stop when an iteration lowers the best peak by less than this fraction.
+    verbose : bool
+        Print one line per iteration.
+    **hinf_options
+        Passed to :func:`replication.robust.hinfsyn`.
+
+    Returns
+    -------
+    MusynResult
+    """
+    structure = BlockStructure.from_blk(blk)
+    if any(b.is_scalar and b.rows > 1 for b in structure.blocks):
+        raise ValueError("musyn: repeated scalar blocks need full D-scales; expected full blocks "
+                         "and unrepeated scalars")
+    omega = np.asarray(omega, dtype=float)
+    P = control.ss(*ssdata(P))
+    nz, nw = P.noutputs - nmeas, P.ninputs - ncon
+    if structure.m_shape != (nz, nw):
+        raise ValueError(f"musyn: blk describes N of shape {structure.m_shape}, but P has {nz} "
+                         f"outputs z and {nw} inputs w")
+    one = control.tf([1.0], [1.0])
+    dscales = [one] * len(structure.blocks)
+    rows, best, t_fit = [], None, 0.0
+    if verbose:
+        print(f"{'Iter':>4} {'K-step gamma':>13} {'Peak mu':>10} {'at rad/s':>10} {'D order':>8} "
+              f"{'K order':>8} {'seconds':>8}", flush=True)
+    for it in range(1, max_iter + 1):
+        t0 = time.perf_counter()
+        PD = _scaled_plant(P, dscales, structure, nmeas, ncon)
+        hinf = hinfsyn(PD, nmeas, ncon, **hinf_options)
+        K = hinf.K
+        CL = lft_lower(P, K, nmeas, ncon)
+        mu = mussv(freqresp(CL, omega), blk, lower=False)
+        k = int(np.argmax(mu.upper))
+        peak = float(mu.upper[k])
+        d_order = sum(len(np.atleast_1d(np.squeeze(d.den[0][0]))) - 1 for d in dscales)
+        row = dict(iteration=it, gamma=hinf.gamma, peak_mu=peak, peak_omega=float(omega[k]),
+                   d_order=d_order, k_order=K.nstates, seconds=t_fit + time.perf_counter() - t0)
+        rows.append(row)
+        if verbose:
+            print(f"{it:>4d} {hinf.gamma:>13.4f} {peak:>10.4f} {omega[k]:>10.4g} {d_order:>8d} "
+                  f"{K.nstates:>8d} {row['seconds']:>8.2f}", flush=True)
+        improved = best is None or peak < best[0] * (1 - rtol)
+        if best is None or peak < best[0]:
+            best = (peak, K, CL, mu, tuple(dscales), it)
+        if not improved or it == max_iter or len(structure.blocks) == 1:
+            break
+        t1 = time.perf_counter()
+        # D-step: fit the scalings of this closed loop, weighted to where mu is large.
+        d = _block_scalings(mu, structure)
+        weight = (mu.upper / peak) ** 4 + 1e-3
+        new = []
+        for i in range(len(structure.blocks) - 1):
+            fit = None
+            for order in range(d_order_max + 1):
+                f = fit_magnitude(omega, d[i], order, weight=weight)
+                err = np.log10(np.abs(freqresp(f.W, omega)[0, 0])) - np.log10(d[i])
+                f_err = float(np.sqrt(np.average(err ** 2, weights=weight)))
+                if fit is None or f_err < fit[1]:
+                    fit = (f, f_err)
+                if f_err <= fit_tol:
+                    break
+            fit = fit[0]
+            new.append(fit.W)
+        dscales = new + [one]
+        t_fit = time.perf_counter() - t1
+    peak, K, CL, mu, ds, it_best = best
+    history = pd.DataFrame(rows, columns=list(HISTORY_COLUMNS))
+    return MusynResult(K=K, CL=CL, peak_mu=peak, mu=mu, history=history, dscales=ds, omega=omega,
+                       best_iteration=it_best)

@@ -1,0 +1,44 @@
+"""musyn: reduces to hinfsyn for one full block; on a multi-block problem the peak
+never rises, .peak_mu equals an independent mu sweep, and K stabilises."""
+
+import numpy as np
+import pytest
+
+from replication.robust import freqresp, hinfsyn, lft_lower, musyn, mussv
+
+from .conftest import rp_plant
+
+W = np.logspace(-3, 3, 160)
+
+
+def test_single_full_block_is_hinf_synthesis():
+    P = rp_plant()
+    r = musyn(P, 1, 1, [[2, 3]], W, verbose=False)
+    h = hinfsyn(P, 1, 1)
+    assert len(r.history) == 1
+    assert r.peak_mu == pytest.approx(h.gamma, rel=2e-3)
+    assert r.history["gamma"].iloc[0] == pytest.approx(h.gamma, rel=1e-9)
+
+
+def test_multi_block_dk_iteration(capsys):
+    P = rp_plant()
+    r = musyn(P, 1, 1, [[1, 1], [1, 2]], W, max_iter=5)
+    out = capsys.readouterr().out
+    assert out.count("\n") == len(r.history) + 1                     # header + one line each
+    h = r.history
+    assert list(h.columns)[:6] == ["iteration", "gamma", "peak_mu", "peak_omega", "d_order", "k_order"]
+    assert r.peak_mu <= h["peak_mu"].iloc[0] * (1 + 1e-12)
+    assert r.peak_mu == pytest.approx(h["peak_mu"].min())
+    assert r.peak_mu < 0.7 * h["peak_mu"].iloc[0]                   # D-scaling pays on this problem
+    CL = lft_lower(P, r.K, 1, 1)
+    assert np.max(np.linalg.eigvals(CL.A).real) < 0
+    independent = mussv(freqresp(CL, W), [[1, 1], [1, 2]], method="dg", lower=False).upper.max()
+    assert r.peak_mu == pytest.approx(independent, rel=1e-3)
+
+
+def test_bad_structure():
+    P = rp_plant()
+    with pytest.raises(ValueError, match="blk"):
+        musyn(P, 1, 1, [[1, 1], [1, 1]], W, verbose=False)
+    with pytest.raises(ValueError, match="repeated"):
+        musyn(P, 1, 1, [[2, 0], [1, 1]], W, verbose=False)
