@@ -84,8 +84,8 @@ def _block_scalings(mu, structure):
     return d / d[-1]
 
 
-def musyn(P, nmeas, ncon, blk, omega, max_iter=8, d_order_max=4, fit_tol=0.05, rtol=0.005,
-          verbose=True, **hinf_options):
+def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, min_improvement=1e-3,
+          verbose=True, hinf_options=None):
     """Mu-synthesis by DK-iteration, like MATLAB's ``musyn``.
 
     Parameters
@@ -104,12 +104,13 @@ def musyn(P, nmeas, ncon, blk, omega, max_iter=8, d_order_max=4, fit_tol=0.05, r
     d_order_max : int
         Highest D-scale order tried; the smallest order whose fit is within
         ``fit_tol`` decades (max over omega, weighted to the mu peak) is used.
-    rtol : float
+    min_improvement : float
         Stop when an iteration lowers the best peak by less than this fraction.
     verbose : bool
         Print one line per iteration.
-    **hinf_options
-        Passed to :func:`replication.robust.hinfsyn`.
+    hinf_options : dict, optional
+        Passed to :func:`replication.robust.hinfsyn` (default: gamma bracket
+        rtol 1e-4, design margin 5e-4, so each K-step is within 0.06 % of optimal).
 
     Returns
     -------
@@ -128,13 +129,14 @@ def musyn(P, nmeas, ncon, blk, omega, max_iter=8, d_order_max=4, fit_tol=0.05, r
     one = control.tf([1.0], [1.0])
     dscales = [one] * len(structure.blocks)
     rows, best, t_fit = [], None, 0.0
+    hinf_opts = {"rtol": 1e-4, "margin": 5e-4, **(hinf_options or {})}
     if verbose:
         print(f"{'Iter':>4} {'K-step gamma':>13} {'Peak mu':>10} {'at rad/s':>10} {'D order':>8} "
               f"{'K order':>8} {'seconds':>8}", flush=True)
     for it in range(1, max_iter + 1):
         t0 = time.perf_counter()
         PD = _scaled_plant(P, dscales, structure, nmeas, ncon)
-        hinf = hinfsyn(PD, nmeas, ncon, **hinf_options)
+        hinf = hinfsyn(PD, nmeas, ncon, **hinf_opts)
         K = hinf.K
         CL = lft_lower(P, K, nmeas, ncon)
         mu = mussv(freqresp(CL, omega), blk, lower=False)
@@ -147,7 +149,7 @@ def musyn(P, nmeas, ncon, blk, omega, max_iter=8, d_order_max=4, fit_tol=0.05, r
         if verbose:
             print(f"{it:>4d} {hinf.gamma:>13.4f} {peak:>10.4f} {omega[k]:>10.4g} {d_order:>8d} "
                   f"{K.nstates:>8d} {row['seconds']:>8.2f}", flush=True)
-        improved = best is None or peak < best[0] * (1 - rtol)
+        improved = best is None or peak < best[0] * (1 - min_improvement)
         if best is None or peak < best[0]:
             best = (peak, K, CL, mu, tuple(dscales), it)
         if not improved or it == max_iter or len(structure.blocks) == 1:

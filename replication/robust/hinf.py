@@ -118,7 +118,8 @@ def hinfsyn(P, nmeas, ncon, gamma=None, gamma_max=1e6, rtol=1e-3, margin=0.005, 
     HinfError
         Rank-deficient D12 or D21, a non-stabilizable / non-detectable mode,
         invariant zeros on the imaginary axis, or no stabilizing controller up
-        to ``gamma_max``; RuntimeError if the verified norm exceeds the design gamma.
+        to ``gamma_max``; RuntimeError if no controller within 1 % of the
+        optimum has a verified closed-loop norm at or below its design gamma.
     """
     if (1 + rtol) * (1 + margin) > 1.0101:
         raise ValueError(f"rtol, margin: expected (1 + rtol)(1 + margin) <= 1.01, got {rtol}, {margin}")
@@ -153,7 +154,6 @@ def hinfsyn(P, nmeas, ncon, gamma=None, gamma_max=1e6, rtol=1e-3, margin=0.005, 
             raise HinfError(f"hinfsyn: no stabilizing controller with gamma <= {gamma_max:g}")
         found = _attempt(P, nmeas, ncon, hi, dims)
         calls += 1
-    best_hi = hi
     while lo == 0.0 or hi / lo > 1 + rtol:
         mid = np.sqrt(lo * hi) if lo > 0 else hi / 4.0
         if lo == 0.0 and mid < 1e-8:
@@ -163,16 +163,24 @@ def hinfsyn(P, nmeas, ncon, gamma=None, gamma_max=1e6, rtol=1e-3, margin=0.005, 
         else:
             lo = mid
         calls += 1
+    # Design slightly above the smallest feasible gamma; near the optimum SB10FD's
+    # controller can miss its gamma by a hair, so step up until the norm verifies,
+    # never beyond 1 % above the bracket's infeasible end.
+    ceiling = 1.01 * lo if lo > 0 else 1.01 * hi
     gamma_design = hi * (1 + margin)
-    found = _attempt(P, nmeas, ncon, gamma_design, dims)
-    calls += 1
-    if found is None:  # the bracket's feasible end always works
-        gamma_design = best_hi if hi == best_hi else hi
+    while True:
         found = _attempt(P, nmeas, ncon, gamma_design, dims)
-    K, CL = found
-    achieved, _ = hinfnorm(CL)
-    if not achieved <= gamma_design * (1 + 1e-6):
-        raise RuntimeError(f"hinfsyn: closed-loop norm {achieved:.6g} exceeds the design gamma "
-                           f"{gamma_design:.6g}; SB10FD returned an invalid controller")
+        calls += 1
+        if found is not None:
+            K, CL = found
+            achieved, _ = hinfnorm(CL)
+            if achieved <= gamma_design * (1 + 1e-6):
+                break
+        step = gamma_design * (1 + max(margin, 1e-3))
+        if step > ceiling:
+            got = "no stabilizing controller" if found is None else f"closed-loop norm {achieved:.6g}"
+            raise RuntimeError(f"hinfsyn: SB10FD gave {got} at gamma {gamma_design:.6g}, and no gamma "
+                               f"up to {ceiling:.6g} (1 % above the optimum) verified")
+        gamma_design = step
     return HinfResult(K=K, CL=CL, gamma=achieved, gamma_design=gamma_design, gamma_lower=lo,
                       iterations=calls)

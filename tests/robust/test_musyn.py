@@ -16,8 +16,11 @@ def test_single_full_block_is_hinf_synthesis():
     r = musyn(P, 1, 1, [[2, 3]], W, verbose=False)
     h = hinfsyn(P, 1, 1)
     assert len(r.history) == 1
-    assert r.peak_mu == pytest.approx(h.gamma, rel=2e-3)
-    assert r.history["gamma"].iloc[0] == pytest.approx(h.gamma, rel=1e-9)
+    # mu of one full block is sigma-bar: the peak is the closed-loop norm on the grid,
+    # and the K-step gamma lies inside hinfsyn's bracket of the optimum
+    assert r.peak_mu <= r.history["gamma"].iloc[0] * (1 + 1e-9)
+    assert r.peak_mu >= 0.99 * r.history["gamma"].iloc[0]
+    assert h.gamma_lower * (1 - 1e-9) <= r.history["gamma"].iloc[0] <= h.gamma_design
 
 
 def test_multi_block_dk_iteration(capsys):

@@ -1,0 +1,238 @@
+"""Benchmarks of replication.robust, side by side with their peers in one run.
+
+    python benchmarks/run.py [mu] [musyn] [--repeat N] [--out benchmarks/RESULTS.md]
+
+mu     mussv over 2,000 frequencies of a smooth 6x6 closed loop with two full 3x3
+       blocks, against slycot.ab13md called point by point (goal: >= 5x faster,
+       same upper bound to 1e-3).
+musyn  musyn against dkpy (PyPI) on Skogestad and Postlethwaite's distillation
+       column robust-performance problem (Table 8.1; dkpy's own example), two
+       full 2x2 blocks, 61 frequencies (goal: >= 5x faster, lower final peak mu).
+       Both final controllers are checked by the same independent mu sweep
+       (SLICOT AB13MD on the closed loop).
+
+Needs the benchmark extra: pip install -e '.[bench]'.
+"""
+
+import argparse
+import datetime as dt
+import json
+import os
+import platform
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import control
+import numpy as np
+import slycot
+
+from replication.robust import freqresp, lft_lower, musyn, mussv
+
+HERE = Path(__file__).resolve().parent
+
+
+def machine():
+    cpu = "unknown"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    mem = "unknown"
+    try:
+        kb = int(next(l for l in Path("/proc/meminfo").read_text().splitlines() if l.startswith("MemTotal")).split()[1])
+        mem = f"{kb / 2 ** 20:.1f} GiB"
+    except (OSError, StopIteration):
+        pass
+    versions = {}
+    for pkg in ("numpy", "scipy", "control", "slycot", "dkpy", "cvxpy"):
+        try:
+            import importlib.metadata as md
+            versions[pkg] = md.version(pkg)
+        except Exception:
+            versions[pkg] = "not installed"
+    commit = subprocess.run(["git", "-C", str(HERE), "rev-parse", "--short", "HEAD"], capture_output=True,
+                            text=True).stdout.strip() or "unknown"
+    dirty = subprocess.run(["git", "-C", str(HERE), "status", "--porcelain", "--", "../replication"],
+                           capture_output=True, text=True).stdout.strip()
+    commit += "-dirty" if dirty else ""
+    return {"cpu": cpu, "cores": os.cpu_count(), "memory": mem, "python": platform.python_version(),
+            "platform": platform.platform(), "versions": versions, "commit": commit,
+            "OPENBLAS_CORETYPE": os.environ.get("OPENBLAS_CORETYPE", "unset"),
+            "date": dt.datetime.now(dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")}
+
+
+def smooth_closed_loop(n_states=10, seed=2026):
+    """A stable 6x6 system with well-separated, lightly damped modes (deterministic)."""
+    rng = np.random.default_rng(seed)
+    poles = []
+    for k in range(n_states // 2):
+        wn = 10 ** rng.uniform(-1, 2)
+        z = rng.uniform(0.05, 0.5)
+        poles.append(np.array([[-z * wn, wn * np.sqrt(1 - z * z)], [-wn * np.sqrt(1 - z * z), -z * wn]]))
+    A = np.zeros((n_states, n_states))
+    for k, blk in enumerate(poles):
+        A[2 * k:2 * k + 2, 2 * k:2 * k + 2] = blk
+    T = rng.standard_normal((n_states, n_states))
+    A = T @ A @ np.linalg.inv(T)
+    return control.ss(A, rng.standard_normal((n_states, 6)), rng.standard_normal((6, n_states)),
+                      0.1 * rng.standard_normal((6, 6)))
+
+
+def best_of(fn, repeat):
+    times, out = [], None
+    for _ in range(repeat):
+        t = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t)
+    return min(times), out
+
+
+def bench_mu(repeat):
+    N = smooth_closed_loop()
+    omega = np.logspace(-2, 3, 2000)
+    H = freqresp(N, omega)
+    blk = [[3, 3], [3, 3]]
+    nblock, itype = np.array([3, 3]), np.array([2, 2])
+
+    def point_by_point():
+        return np.array([slycot.ab13md(H[:, :, k], nblock, itype)[0] for k in range(omega.size)])
+
+    t_ab, ab = best_of(point_by_point, repeat)
+    t_up, up = best_of(lambda: mussv(H, blk, lower=False), repeat)
+    t_both, both = best_of(lambda: mussv(H, blk), repeat)
+    rel = np.abs(up.upper - ab) / ab
+    return {"frequencies": int(omega.size), "structure": blk,
+            "ab13md_point_by_point_s": t_ab, "mussv_upper_s": t_up, "mussv_upper_lower_s": t_both,
+            "speedup_upper": t_ab / t_up, "speedup_upper_lower": t_ab / t_both,
+            "max_rel_diff_upper_vs_ab13md": float(rel.max()),
+            "min_lower_over_upper": float(np.min(both.lower / both.upper)),
+            "method": up.method}
+
+
+def bench_musyn(repeat):
+    import dkpy
+
+    eg = dkpy.example_skogestad2006_p325()
+    P = control.ss(eg["P"])
+    omega = np.logspace(-3, 3, 61)
+    blk = [[2, 2], [2, 2]]
+
+    def independent_peak(K):
+        CL = lft_lower(P, control.ss(K), 2, 2)
+        stable = bool(np.max(np.linalg.eigvals(CL.A).real) < 0)
+        return float(mussv(freqresp(CL, omega), blk, method="ab13md", lower=False).upper.max()), stable
+
+    def ours(max_iter):
+        return musyn(P, 2, 2, blk, omega, max_iter=max_iter, verbose=False)
+
+    def theirs(n_iter):
+        dk = dkpy.DkIterFixedOrder(controller_synthesis=dkpy.HinfSynSlicot(),
+                                   structured_singular_value=dkpy.SsvLmiBisection(),
+                                   d_scale_fit=dkpy.DScaleFitSlicot(), n_iterations=n_iter, fit_order=4)
+        return dk.synthesize(P, 2, 2, omega, [dkpy.ComplexFullBlock(2, 2), dkpy.ComplexFullBlock(2, 2)])
+
+    t_dk, dk_out = best_of(lambda: theirs(5), repeat)
+    # Where dkpy's own mu (LMI bisection) peaks, against AB13MD on the same closed loop.
+    N = dk_out[1]
+    H = freqresp(N, omega)
+    dk_mu = dkpy.SsvLmiBisection().compute_ssv(np.moveaxis(H, -1, 0), block_structure=[
+        dkpy.ComplexFullBlock(2, 2), dkpy.ComplexFullBlock(2, 2)])[0]
+    k = int(np.argmax(dk_mu))
+    ab_at_k = float(mussv(H[:, :, k], blk, method="ab13md", lower=False).upper)
+    sigma_at_k = float(np.linalg.svd(H[:, :, k], compute_uv=False)[0])
+    t_5, r5 = best_of(lambda: ours(5), repeat)
+    t_def, rdef = best_of(lambda: ours(12), repeat)
+    dk_peak, dk_stable = independent_peak(dk_out[0])
+    p5, s5 = independent_peak(r5.K)
+    pdef, sdef = independent_peak(rdef.K)
+    return {"problem": "Skogestad & Postlethwaite Table 8.1 (dkpy.example_skogestad2006_p325)",
+            "frequencies": int(omega.size), "structure": blk,
+            "dkpy": {"settings": "DkIterFixedOrder(HinfSynSlicot, SsvLmiBisection, DScaleFitSlicot), "
+                                 "5 iterations, fit order 4",
+                     "seconds": t_dk, "reported_mu": float(np.max(dk_out[2])), "independent_peak_mu": dk_peak,
+                     "stable": dk_stable, "controller_order": int(control.ss(dk_out[0]).nstates),
+                     "own_mu_peak_omega": float(omega[k]), "own_mu_at_peak": float(dk_mu[k]),
+                     "ab13md_at_that_omega": ab_at_k, "sigma_max_at_that_omega": sigma_at_k},
+            "ours_5_iterations": {"seconds": t_5, "peak_mu": r5.peak_mu, "independent_peak_mu": p5,
+                                  "stable": s5, "controller_order": int(r5.K.nstates),
+                                  "history": r5.history.round(5).to_dict("list")},
+            "ours_default": {"seconds": t_def, "peak_mu": rdef.peak_mu, "independent_peak_mu": pdef,
+                             "stable": sdef, "controller_order": int(rdef.K.nstates),
+                             "iterations": int(len(rdef.history)),
+                             "history": rdef.history.round(5).to_dict("list")},
+            "speedup_same_iterations": t_dk / t_5, "speedup_default": t_dk / t_def}
+
+
+def render(results):
+    m = results["machine"]
+    lines = ["# Benchmark results", "",
+             f"Recorded {m['date']} at commit `{m['commit']}` by `python benchmarks/run.py`.", "",
+             "## Machine", "",
+             f"- CPU: {m['cpu']} ({m['cores']} cores), memory {m['memory']}",
+             f"- {m['platform']}, Python {m['python']}, OPENBLAS_CORETYPE={m['OPENBLAS_CORETYPE']}",
+             "- " + ", ".join(f"{k} {v}" for k, v in m["versions"].items()), ""]
+    if "mu" in results:
+        r = results["mu"]
+        lines += ["## mu sweep: mussv vs slycot.ab13md point by point", "",
+                  f"{r['frequencies']} frequencies of a smooth stable 6x6 system (10 states), structure "
+                  f"{r['structure']} (two full 3x3 blocks). Best of the repeats.", "",
+                  "| | seconds | speed-up |", "| --- | ---: | ---: |",
+                  f"| slycot.ab13md, one call per frequency | {r['ab13md_point_by_point_s']:.3f} | 1.0 |",
+                  f"| mussv, upper bound (`{r['method']}`) | {r['mussv_upper_s']:.3f} | {r['speedup_upper']:.1f}x |",
+                  f"| mussv, upper and lower bounds | {r['mussv_upper_lower_s']:.3f} | {r['speedup_upper_lower']:.1f}x |",
+                  "",
+                  f"Largest relative difference of the upper bounds: {r['max_rel_diff_upper_vs_ab13md']:.2e} "
+                  f"(goal 1e-3). Smallest lower/upper ratio: {r['min_lower_over_upper']:.6f}.", ""]
+    if "musyn" in results:
+        r = results["musyn"]
+        d, o5, od = r["dkpy"], r["ours_5_iterations"], r["ours_default"]
+        lines += ["## musyn vs dkpy", "",
+                  f"{r['problem']}, structure {r['structure']}, {r['frequencies']} frequencies. The peak mu "
+                  "of each final controller is recomputed by the same independent sweep (SLICOT AB13MD on "
+                  "the closed loop); dkpy's own reported value is shown beside it.", "",
+                  "| | iterations | seconds | speed-up | peak mu (independent) | reported | K order | stable |",
+                  "| --- | ---: | ---: | ---: | ---: | ---: | ---: | --- |",
+                  f"| dkpy {m['versions'].get('dkpy')} ({d['settings']}) | 5 | {d['seconds']:.2f} | 1.0 | "
+                  f"{d['independent_peak_mu']:.4f} | {d['reported_mu']:.4f} | {d['controller_order']} | {d['stable']} |",
+                  f"| musyn, 5 iterations | 5 | {o5['seconds']:.2f} | {r['speedup_same_iterations']:.1f}x | "
+                  f"{o5['independent_peak_mu']:.4f} | {o5['peak_mu']:.4f} | {o5['controller_order']} | {o5['stable']} |",
+                  f"| musyn, defaults | {od['iterations']} | {od['seconds']:.2f} | {r['speedup_default']:.1f}x | "
+                  f"{od['independent_peak_mu']:.4f} | {od['peak_mu']:.4f} | {od['controller_order']} | {od['stable']} |",
+                  "",
+                  f"dkpy's reported mu is the peak of its own LMI-bisection bound: {d['own_mu_at_peak']:.4f} at "
+                  f"{d['own_mu_peak_omega']:g} rad/s, where sigma-bar(N) = {d['sigma_max_at_that_omega']:.4g} and "
+                  f"AB13MD gives {d['ab13md_at_that_omega']:.4f} on the same closed loop; its controller is "
+                  "better than it reports, and the table compares the independent values.", ""]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("which", nargs="*", help="mu, musyn (default: both)")
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--out", default=str(HERE / "RESULTS.md"))
+    args = ap.parse_args(argv)
+    which = args.which or ["mu", "musyn"]
+    unknown = set(which) - {"mu", "musyn"}
+    if unknown:
+        ap.error(f"which: expected mu or musyn, got {', '.join(sorted(unknown))}")
+    results = {"machine": machine()}
+    if "mu" in which:
+        results["mu"] = bench_mu(args.repeat)
+        print(json.dumps(results["mu"], indent=1))
+    if "musyn" in which:
+        results["musyn"] = bench_musyn(args.repeat)
+        print(json.dumps({k: v for k, v in results["musyn"].items() if k not in ("ours_5_iterations", "ours_default")}, indent=1, default=str))
+    Path(args.out).write_text(render(results))
+    Path(args.out).with_suffix(".json").write_text(json.dumps(results, indent=1, default=str))
+    print(f"wrote {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
