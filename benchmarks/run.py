@@ -140,7 +140,7 @@ def bench_musyn(repeat):
     # Where dkpy's own mu (LMI bisection) peaks, against AB13MD on the same closed loop.
     N = dk_out[1]
     H = freqresp(N, omega)
-    dk_mu = dkpy.SsvLmiBisection().compute_ssv(np.moveaxis(H, -1, 0), block_structure=[
+    dk_mu = dkpy.SsvLmiBisection().compute_ssv(H, block_structure=[
         dkpy.ComplexFullBlock(2, 2), dkpy.ComplexFullBlock(2, 2)])[0]
     k = int(np.argmax(dk_mu))
     ab_at_k = float(mussv(H[:, :, k], blk, method="ab13md", lower=False).upper)
