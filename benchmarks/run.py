@@ -137,14 +137,17 @@ def bench_musyn(repeat):
         return dk.synthesize(P, 2, 2, omega, [dkpy.ComplexFullBlock(2, 2), dkpy.ComplexFullBlock(2, 2)])
 
     t_dk, dk_out = best_of(lambda: theirs(5), repeat)
-    # Where dkpy's own mu (LMI bisection) peaks, against AB13MD on the same closed loop.
+    # Where dkpy's own mu (LMI bisection) peaks, on python-control's frequency response
+    # (what dkpy uses) and on ours, against AB13MD on the same closed loop.
     N = dk_out[1]
-    H = freqresp(N, omega)
-    dk_mu = dkpy.SsvLmiBisection().compute_ssv(H, block_structure=[
-        dkpy.ComplexFullBlock(2, 2), dkpy.ComplexFullBlock(2, 2)])[0]
-    k = int(np.argmax(dk_mu))
-    ab_at_k = float(mussv(H[:, :, k], blk, method="ab13md", lower=False).upper)
-    sigma_at_k = float(np.linalg.svd(H[:, :, k], compute_uv=False)[0])
+    blocks = [dkpy.ComplexFullBlock(2, 2), dkpy.ComplexFullBlock(2, 2)]
+    H_pc, H_ours = N(1j * omega), freqresp(N, omega)
+    dk_mu_pc = dkpy.SsvLmiBisection().compute_ssv(H_pc, block_structure=blocks)[0]
+    dk_mu_ours = dkpy.SsvLmiBisection().compute_ssv(H_ours, block_structure=blocks)[0]
+    k = int(np.argmax(dk_mu_pc))
+    ab_at_k = float(mussv(H_ours[:, :, k], blk, method="ab13md", lower=False).upper)
+    sigma_at_k = float(np.linalg.svd(H_ours[:, :, k], compute_uv=False)[0])
+    response_diff = float(np.max(np.abs(H_pc - H_ours)) / np.max(np.abs(H_ours)))
     t_5, r5 = best_of(lambda: ours(5), repeat)
     t_def, rdef = best_of(lambda: ours(12), repeat)
     dk_peak, dk_stable = independent_peak(dk_out[0])
@@ -156,7 +159,10 @@ def bench_musyn(repeat):
                                  "5 iterations, fit order 4",
                      "seconds": t_dk, "reported_mu": float(np.max(dk_out[2])), "independent_peak_mu": dk_peak,
                      "stable": dk_stable, "controller_order": int(control.ss(dk_out[0]).nstates),
-                     "own_mu_peak_omega": float(omega[k]), "own_mu_at_peak": float(dk_mu[k]),
+                     "own_mu_peak_omega": float(omega[k]), "own_mu_at_peak": float(dk_mu_pc[k]),
+                     "own_mu_at_peak_on_our_response": float(dk_mu_ours[k]),
+                     "own_mu_max_on_our_response": float(dk_mu_ours.max()),
+                     "response_rel_diff": response_diff,
                      "ab13md_at_that_omega": ab_at_k, "sigma_max_at_that_omega": sigma_at_k},
             "ours_5_iterations": {"seconds": t_5, "peak_mu": r5.peak_mu, "independent_peak_mu": p5,
                                   "stable": s5, "controller_order": int(r5.K.nstates),
@@ -204,10 +210,13 @@ def render(results):
                   f"| musyn, defaults | {od['iterations']} | {od['seconds']:.2f} | {r['speedup_default']:.1f}x | "
                   f"{od['independent_peak_mu']:.4f} | {od['peak_mu']:.4f} | {od['controller_order']} | {od['stable']} |",
                   "",
-                  f"dkpy's reported mu is the peak of its own LMI-bisection bound: {d['own_mu_at_peak']:.4f} at "
-                  f"{d['own_mu_peak_omega']:g} rad/s, where sigma-bar(N) = {d['sigma_max_at_that_omega']:.4g} and "
-                  f"AB13MD gives {d['ab13md_at_that_omega']:.4f} on the same closed loop; its controller is "
-                  "better than it reports, and the table compares the independent values.", ""]
+                  f"dkpy's reported mu is the peak of its own LMI-bisection bound on python-control's frequency "
+                  f"response: {d['own_mu_at_peak']:.4f} at {d['own_mu_peak_omega']:g} rad/s, where "
+                  f"sigma-bar(N) = {d['sigma_max_at_that_omega']:.4g} and AB13MD gives "
+                  f"{d['ab13md_at_that_omega']:.4f}. On this project's frequency response of the same closed "
+                  f"loop (largest relative difference {d['response_rel_diff']:.1e}) dkpy's bound there is "
+                  f"{d['own_mu_at_peak_on_our_response']:.4f} and its peak {d['own_mu_max_on_our_response']:.4f}: "
+                  "the LMI bound is that sensitive, so the table compares the independent values.", ""]
     return "\n".join(lines) + "\n"
 
 
