@@ -8,6 +8,10 @@ readings:
   plant_parameters: [printed, computed]
   damping: [0.0, 0.005, 0.02]
   relative_error: [elementwise, sigma]
+  loop: [literal, physical]
+  controller_order: [exact, rounded]
+  n12: [eq28, standard]
+  delta_structure: [full, diagonal]
 model:
   payload_mass: null        # null: the paper's 0.25 kg
   uncertainty_box: null     # null: the paper's 25 %
@@ -19,5 +23,9 @@ grid:
   w_max: 10000.0
   n_points: 2000
   n_dense: 24
+mu_grid:
+  w_min: 0.001
+  w_max: 10000.0
+  n_points: 800
 comparison:
   rel_tol: 0.02

@@ -7,6 +7,12 @@ readings:
   plant_parameters: [printed, computed]
   damping: [0.0, 0.02]
   relative_error: [elementwise]
+  loop: [literal, physical]
+  controller_order: [exact, rounded]
+  n12: [eq28]
+  delta_structure: [full]
 grid:
   n_points: 300
   n_dense: 6
+mu_grid:
+  n_points: 200

@@ -61,6 +61,34 @@ properties:
         items: {enum: [elementwise, sigma]}
         description: Form of the relative error of Fig. 6.
         default: [elementwise, sigma]
+      loop:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [literal, physical]}
+        description: How the 2 x 2 controllers close the loop around the arm.
+        default: [literal, physical]
+      controller_order:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [exact, rounded]}
+        description: Order of Eqs. 40 and 44 - McMillan degree as printed, or allowing for rounding.
+        default: [exact, rounded]
+      n12:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [eq28, standard]}
+        description: N_12 of Eq. 28 as printed (W_u K S) or standard (W_m K S).
+        default: [eq28, standard]
+      delta_structure:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [full, diagonal]}
+        description: The 2 x 2 input uncertainty block, full or diagonal.
+        default: [full, diagonal]
   model:
     type: object
     additionalProperties: false
@@ -109,6 +137,15 @@ properties:
         maximum: 1000
         description: Extra points within +-3 % of every pole and zero of the nominal and corner plants.
         default: 24
+  mu_grid:
+    type: object
+    additionalProperties: false
+    description: Frequency grid of the mu analysis (refined around lightly damped closed-loop poles).
+    default: {}
+    properties:
+      w_min: {type: number, exclusiveMinimum: 0, description: "Lowest frequency, rad/s.", default: 0.001}
+      w_max: {type: number, exclusiveMinimum: 0, description: "Highest frequency, rad/s.", default: 10000.0}
+      n_points: {type: integer, minimum: 50, maximum: 100000, description: Log-spaced points., default: 800}
   comparison:
     type: object
     additionalProperties: false

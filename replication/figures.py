@@ -4,6 +4,7 @@ Output is deterministic: Agg backend, DejaVu Sans, no dates or software
 strings in the metadata, a fixed SVG hash salt.
 """
 
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -46,7 +47,7 @@ def relative_error_figure(curves, caption=""):
         for ax in axes[:, 0]:
             ax.set_ylabel("|G_p / G - 1|")
         axes[0, 0].legend(loc="upper right")
-        fig.suptitle(caption, fontsize=10)
+        fig.suptitle(wrap(caption), fontsize=10)
         fig.tight_layout()
     return fig
 
@@ -83,9 +84,14 @@ def envelope_figure(envelope, readings, caption=""):
         ax.set_ylabel("l_1(omega) = max over the 64 plants")
         ax.set_ylim(1e-2, 1e6)
         ax.legend(fontsize=7, loc="upper left")
-        ax.set_title(caption, fontsize=10)
+        ax.set_title(wrap(caption, 90), fontsize=9)
         fig.tight_layout()
     return fig
+
+
+def wrap(caption, width=100):
+    """Wrap a caption for a figure title (each line kept under ``width`` characters)."""
+    return "\n".join(textwrap.fill(part, width) for part in caption.split("\n"))
 
 
 def save_figure(fig, stem):
@@ -103,3 +109,68 @@ def save_figure(fig, stem):
             paths.append(path)
     plt.close(fig)
     return paths
+
+
+def rootlocus_figure(loci, controller, caption=""):
+    """Replicated Figs. 8/9: root loci of K_11 G*_11 (a) and K_22 G*_22 (b), unit-gain poles marked.
+
+    Top row: whole loci; bottom row: the strip next to the imaginary axis, where
+    the verdicts are decided.
+    """
+    with plt.rc_context(STYLE):
+        fig, axes = plt.subplots(2, 2, figsize=(9, 7))
+        for col, pair in enumerate(("11", "22")):
+            sel = loci[(loci["controller"] == controller) & (loci["pair"].astype(str) == pair)]
+            unit = sel[np.isclose(sel["gain"], 1.0)]
+            for row, ax in enumerate(axes[:, col]):
+                # np.roots does not order branches continuously: draw the locus as points
+                ax.plot(sel["real"], sel["imag"], ".", ms=1.5, color="0.35")
+                ax.plot(unit["real"], unit["imag"], "x", color="C3", ms=7, mew=2, label="k = 1")
+                ax.axvline(0, color="k", lw=0.6)
+                ax.set_xlabel("Re")
+                if row == 1:
+                    ax.set_xlim(-0.05, 0.02)
+                    ax.set_title(f"({'ab'[col]}) zoom next to the imaginary axis", fontsize=9)
+                else:
+                    ax.set_title(f"({'ab'[col]}) K_{pair} G*_{pair}, max Re at k = 1: "
+                                 f"{unit['real'].max():.3g}", fontsize=9)
+                ax.set_ylabel("Im")
+            axes[0, col].legend(loc="upper left", fontsize=8)
+        fig.suptitle(wrap(caption), fontsize=10)
+        fig.tight_layout()
+    return fig
+
+
+def mu_figure(curves, caption=""):
+    """Replicated Fig. 10: NP (dashed), RS (dots) and RP (solid) with lower bounds, and the
+    controller-independent bound max(|W_p S|, |W_m T|) >= |W_p||W_m|/(|W_p|+|W_m|)."""
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(8, 4.8))
+        w = curves["omega"]
+        ax.loglog(w, curves["np"], "--", color="C0", label="NP: sigma-bar(W_p S)")
+        ax.loglog(w, curves["rs_upper"], ":", color="C1", lw=2, label="RS: mu(N_11) upper")
+        ax.loglog(w, curves["rs_lower"], ":", color="C1", lw=0.8, label="RS lower")
+        ax.loglog(w, curves["rp_upper"], "-", color="C2", label="RP: mu(N) upper")
+        ax.loglog(w, curves["rp_lower"], "-", color="C2", lw=0.6, label="RP lower")
+        ax.loglog(w, curves["limit"], color="k", lw=1.2, alpha=0.5,
+                  label="any controller: max(NP, |W_m T|) >= this")
+        ax.axhline(1.0, color="C3", lw=0.8)
+        ax.set_xlabel("frequency [rad/s]")
+        ax.set_ylabel("mu")
+        ax.legend(fontsize=7, loc="lower left")
+        ax.set_title(wrap(caption, 90), fontsize=9)
+        fig.tight_layout()
+    return fig
+
+
+def ks_figure(curves, caption=""):
+    """Replicated Fig. 13: sigma-bar(K-hat S) over frequency with the bound 1."""
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(8, 4.2))
+        ax.loglog(curves["omega"], curves["ks"], color="C0", label="sigma-bar(K-hat S)")
+        ax.axhline(1.0, color="C3", lw=0.8, label="1 (Fig. 13's bound)")
+        ax.set_xlabel("frequency [rad/s]")
+        ax.legend(fontsize=8)
+        ax.set_title(wrap(caption, 90), fontsize=9)
+        fig.tight_layout()
+    return fig

@@ -77,6 +77,29 @@ AXES = {
         {"elementwise": "l_1 = max over plants and entries of |G_p,ij / G_ij - 1|",
          "sigma": "l_1 = max over plants of sigma-bar(G^-1 G_p - I)"},
         "l_1(omega) and whether W_m of Eq. 38 bounds it"),
+    "loop": Axis(
+        "loop", "The controllers are 2 x 2 but the arm has one torque (Eq. 19 multiplies by [1, 1]^T), "
+        "and the paper never says how theta enters the loop.",
+        {"literal": "unity feedback of the 2 x 2 G(s) of Eq. 41 (outputs Q_1, Q_2) with the 2 x 2 controller",
+         "physical": "single-torque arm of Eqs. 9 and 13 measuring theta and y(l); tau = u_1 + u_2, "
+                     "errors theta_d - theta and 0 - y(l)"},
+        "every closed-loop quantity: stability, mu, time responses"),
+    "controller_order": Axis(
+        "controller_order", "Eq. 40 is called second order and Eq. 44 third order, but their residue "
+        "matrices have rank 2 (nearly rank 1); the printed coefficients are rounded to two decimals.",
+        {"exact": "the McMillan degree of the transfer matrices as printed",
+         "rounded": "residue singular values below 5 % of the largest count as rounding error"},
+        "the order claims of Eqs. 40 and 44"),
+    "n12": Axis(
+        "n12", "Eq. 28 puts W_u K S in N_12; the standard multiplicative-input-uncertainty N (Skogestad and "
+        "Postlethwaite, Eq. 8.32) has W_m K S there.",
+        {"eq28": "N_12 = W_u K S, as printed", "standard": "N_12 = W_m K S"},
+        "the robust-performance mu of Fig. 10"),
+    "delta_structure": Axis(
+        "delta_structure", "The paper does not say whether the 2 x 2 input uncertainty Delta is full or one "
+        "scalar per input.",
+        {"full": "Delta a full complex 2 x 2 block", "diagonal": "Delta = diag(delta_1, delta_2), complex"},
+        "RS and RP mu"),
 }
 
 MODAL_AXES = ("lambdas", "normalisation", "beam_data", "payload_term")
@@ -118,6 +141,17 @@ def uncertainty_readings(readings):
     """Plant readings times the relative-error forms."""
     return [{**p, "relative_error": r} for p in plant_readings(readings)
             for r in readings["relative_error"]]
+
+
+def downstream_plant_readings(readings):
+    """Plant readings of the controller stages: printed parameters, and computed ones at the
+    literal modal reading only (the modal axes' effect is reported by the modal stage), times damping."""
+    out = []
+    for pp in readings["plant_parameters"]:
+        modal = {a: ANY for a in MODAL_AXES} if pp == "printed" else {a: readings[a][0] for a in MODAL_AXES}
+        for z in readings["damping"]:
+            out.append({"plant_parameters": pp, **modal, "damping": z})
+    return out
 
 
 def baseline(readings):

@@ -552,6 +552,24 @@ entries:
   rule: digits
   stage: mu
   replicated: {quantity: rs_margin}
+- id: fig10.all
+  location: Fig. 10, Sec. 4.3
+  quantity: "all robust stability, nominal performance, and robust performance are achieved (NP, RS, RP < 1 and NS)"
+  published: "holds"
+  unit: "-"
+  kind: qualitative
+  rule: holds
+  stage: mu
+  replicated: {quantity: all_achieved}
+- id: fig10.weights_compatible
+  location: Sec. 4.3, Eq. 38, Eq. 39
+  quantity: "the printed weights allow ||W_p S||_inf <= 1 and ||W_m T||_inf <= 1 together (implied by NP and RS being achieved)"
+  published: "holds"
+  unit: "-"
+  kind: qualitative
+  rule: holds
+  stage: mu
+  replicated: {quantity: np_rs_jointly_possible}
 - id: fig13.KS
   location: Fig. 13, Sec. 4.3
   quantity: "||K-hat S||_inf <= 1 (no saturation of the torque)"

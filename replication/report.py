@@ -25,6 +25,13 @@ CAPTIONS = {
     "fig06": "Figure 6. Relative errors |(G_p - G)/G| for 2^6 perturbed plants.",
     "fig06_envelope": "Figure 6 (envelope). l_1(omega) under each damping and relative-error "
                       "reading, against |W_m| of Eq. 38.",
+    "fig08": "Figure 8. The root locus of the transfer functions (a) K11 G*11 (or K21 G*21) and "
+             "(b) K22 G*22 (or K12 G*12).",
+    "fig09": "Figure 9. The root locus of the transfer functions (a) K-hat11 G*11 (or K-hat21 G*21) and "
+             "(b) K-hat22 G*22 (or K-hat12 G*12).",
+    "fig10": "Figure 10. mu-plots of nominal performance (NP: dashed line), robust stability (RS: dots) and "
+             "robust performance (RP: solid line) for the manipulator system with modified optimal robust controller.",
+    "fig13": "Figure 13. mu-plots for the transfer function K-hat S with the modified optimal robust controller.",
 }
 
 

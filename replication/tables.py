@@ -60,6 +60,18 @@ def read_quantities(path):
     return df
 
 
+def read_table(path):
+    """Read a stage table, keeping reading-axis columns as text (``"0"``, ``"*"``, ``"exact"``)."""
+    head = pd.read_csv(path, nrows=0).columns
+    return pd.read_csv(path, dtype={a: str for a in ALL_AXES if a in head})
+
+
+def write_tables(tables, output):
+    """Write every named output of a rule from the stage's ``tables`` dict."""
+    for name in output.keys():
+        write_table(tables[name], output[name])
+
+
 def write_table(df, path):
     """Write a CSV atomically: a temporary file in the same folder, then rename.
 

@@ -15,3 +15,35 @@ rule figure_fig06:
         "results/logs/figure_fig06.log",
     script:
         "../scripts/figure_fig06.py"
+
+
+rule figure_fig08_09:
+    """Replicated Figs. 8 and 9: root loci of K G* for Eqs. 40 and 44."""
+    input:
+        loci="results/rootlocus/loci.csv",
+        code=pkg("figures.py"),
+    output:
+        fig08="figures/fig08.png",
+        fig08_svg="figures/fig08.svg",
+        fig09="figures/fig09.png",
+        fig09_svg="figures/fig09.svg",
+    log:
+        "results/logs/figure_fig08_09.log",
+    script:
+        "../scripts/figure_fig08_09.py"
+
+
+rule figure_fig10_13:
+    """Replicated Figs. 10 and 13: mu plots and sigma-bar(K-hat S) for Eq. 44."""
+    input:
+        curves="results/mu/curves.csv",
+        code=pkg("figures.py"),
+    output:
+        fig10="figures/fig10.png",
+        fig10_svg="figures/fig10.svg",
+        fig13="figures/fig13.png",
+        fig13_svg="figures/fig13.svg",
+    log:
+        "results/logs/figure_fig10_13.log",
+    script:
+        "../scripts/figure_fig10_13.py"

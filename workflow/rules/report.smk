@@ -3,7 +3,8 @@ rule report:
     input:
         registry=REGISTRY,
         claims="results/claims.csv",
-        figures=["figures/fig06.png", "figures/fig06_envelope.png"],
+        figures=["figures/fig06.png", "figures/fig06_envelope.png", "figures/fig08.png",
+                 "figures/fig09.png", "figures/fig10.png", "figures/fig13.png"],
         code=pkg("report.py", "claims.py", "readings.py", "templates/report.html.j2"),
     output:
         html="report/index.html",

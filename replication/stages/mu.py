@@ -1,0 +1,159 @@
+"""Stage ``mu``: NP, RS, RP (Eqs. 24-28, Fig. 10), ||W_m T||_inf and ||K-hat S||_inf
+(Fig. 13) for the modified controller of Eq. 44, and the controller-independent
+limit that S + T = I puts on the printed weights."""
+
+import numpy as np
+import pandas as pd
+
+from ..loops import closed_loop_poles, loop_plant
+from ..plant import stability_class
+from ..readings import axis_values, baseline, downstream_plant_readings
+from ..robust import freqresp, mussv
+from ..tables import quantities_frame, quantity_row
+from .chain import arm_geometry, nominal, published_controllers, weights
+
+DELTA_BLK = {"full": [[2, 2]], "diagonal": [[1, 1], [1, 1]]}
+
+
+def mu_grid(config, poles):
+    """Log grid refined around lightly damped closed-loop poles (where peaks are sharp)."""
+    g = config["mu_grid"]
+    w = [np.logspace(np.log10(g["w_min"]), np.log10(g["w_max"]), g["n_points"])]
+    for p in np.asarray(poles):
+        if p.imag > 0 and g["w_min"] < p.imag < g["w_max"]:
+            width = max(abs(p.real), 1e-9 * p.imag)
+            w.append(p.imag + width * np.array([-8, -3, -1, -0.3, 0, 0.3, 1, 3, 8]))
+    w = np.concatenate(w)
+    return np.unique(w[w > 0])
+
+
+def weight_limit(Wm, Wp, omega):
+    """Where S + T = I forbids ||W_p S|| <= 1 and ||W_m T|| <= 1 together, for any controller.
+
+    From 1 <= sigma-bar(S) + sigma-bar(T): max(|W_p| sigma-bar(S), |W_m| sigma-bar(T)) >=
+    |W_p| |W_m| / (|W_p| + |W_m|), which exceeds 1 where 1/|W_p| + 1/|W_m| < 1.
+
+    Returns
+    -------
+    numpy.ndarray
+        The frequency-wise lower bound |W_p| |W_m| / (|W_p| + |W_m|).
+    """
+    a = np.abs(freqresp(Wp, omega)[0, 0])
+    b = np.abs(freqresp(Wm, omega)[0, 0])
+    return a * b / (a + b)
+
+
+def _bands(omega, mask):
+    out, start = [], None
+    for k, m in enumerate(mask):
+        if m and start is None:
+            start = k
+        if start is not None and (not m or k == len(mask) - 1):
+            out.append((omega[start], omega[k if m else k - 1]))
+            start = None
+    return out
+
+
+def closed_loop_frequency_data(G, K, Wm, Wp, Wu, omega):
+    """S, T, T_1, K S, S G and the weights on ``omega`` (frequency first)."""
+    Gf = np.moveaxis(freqresp(G, omega), -1, 0)
+    Kf = np.moveaxis(freqresp(K, omega), -1, 0)
+    I = np.eye(Gf.shape[1])
+    S = np.linalg.inv(I + Gf @ Kf)
+    T = Gf @ Kf @ S
+    T1 = Kf @ Gf @ np.linalg.inv(I + Kf @ Gf)
+    wm = freqresp(Wm, omega)[0, 0][:, None, None]
+    wp = freqresp(Wp, omega)[0, 0][:, None, None]
+    return {"S": S, "T": T, "T1": T1, "KS": Kf @ S, "SG": S @ Gf, "wm": wm, "wp": wp, "wu": Wu}
+
+
+def n_matrix(d, n12):
+    """N of Eq. 28, (4, 4, F): [[W_m T_1, W_u K S or W_m K S], [W_p S G, W_p S]]."""
+    N12 = (d["wu"] if n12 == "eq28" else d["wm"]) * d["KS"]
+    top = np.concatenate([d["wm"] * d["T1"], N12], axis=2)
+    bottom = np.concatenate([d["wp"] * d["SG"], d["wp"] * d["S"]], axis=2)
+    return np.moveaxis(np.concatenate([top, bottom], axis=1), 0, -1)
+
+
+def _sig(A):
+    return np.linalg.svd(A, compute_uv=False)[:, 0]
+
+
+def compute(config, parameters, coefficients, registry=None):
+    """Tables of the mu stage: ``quantities``, ``curves`` (literal reading) and ``limit``."""
+    Wm, Wp, Wu = weights(config, registry)
+    Kh = published_controllers(registry)["eq44"]
+    rd = config["readings"]
+    base = baseline(rd)
+    rows, curves = [], []
+    # controller-independent limit of the printed weights
+    wl = np.logspace(-3, 4, 2000)
+    lim = weight_limit(Wm, Wp, wl)
+    bands = _bands(wl, lim > 1)
+    band_txt = ", ".join(f"{lo:.3g}-{hi:.3g}" for lo, hi in bands) + " rad/s" if bands else "none"
+    k01 = int(np.argmin(np.abs(wl - 0.01)))
+    limit_ev = (f"S + T = I gives max(|W_p S|, |W_m T|) >= |W_p||W_m|/(|W_p|+|W_m|) for any controller; "
+                f"this exceeds 1 on {band_txt} (it is {lim[k01]:.3g} at 0.01 rad/s)")
+    rows.append(quantity_row("np_rs_jointly_possible", not bands, evidence=limit_ev))
+    limit_table = pd.DataFrame({"omega": wl, "lower_bound": lim})
+    for pr in downstream_plant_readings(rd):
+        G = nominal(parameters, pr)
+        J, phi = arm_geometry(pr, coefficients, registry)
+        for loop in rd["loop"]:
+            r = {**pr, "loop": loop}
+            Gl = loop_plant(loop, G, J, phi)
+            pcl = closed_loop_poles(Gl, Kh)
+            ns = stability_class(pcl)
+            if ns != "stable":
+                ev = f"not nominally stable ({ns}, max Re of the closed loop = {pcl.real.max():.3g}): Eqs. 24-26 fail"
+                for q in ("np_peak", "wmt_peak", "ks_peak"):
+                    rows.append(quantity_row(q, np.inf, r, evidence=ev))
+                rows.append(quantity_row("rs_margin", 0.0, r, evidence=ev))
+                for ds in rd["delta_structure"]:
+                    rows.append(quantity_row("rs_peak", np.inf, {**r, "delta_structure": ds}, evidence=ev))
+                    for n12 in rd["n12"]:
+                        rr = {**r, "delta_structure": ds, "n12": n12}
+                        rows.append(quantity_row("rp_peak", np.inf, rr, evidence=ev))
+                        rows.append(quantity_row("all_achieved", False, rr, evidence=ev))
+                continue
+            omega = mu_grid(config, pcl)
+            d = closed_loop_frequency_data(Gl, Kh, Wm, Wp, Wu, omega)
+            npk = _sig(d["wp"] * d["S"])
+            wmt = _sig(d["wm"] * d["T"])
+            ks = _sig(d["KS"])
+            kk = int(np.argmax(npk))
+            rows.append(quantity_row("np_peak", npk.max(), r, evidence=(
+                f"max sigma-bar(W_p S) at {omega[kk]:.4g} rad/s over {len(omega)} frequencies; {limit_ev}")))
+            kk = int(np.argmax(wmt))
+            rows.append(quantity_row("wmt_peak", wmt.max(), r, evidence=f"max sigma-bar(W_m T) at {omega[kk]:.4g} rad/s"))
+            rows.append(quantity_row("rs_margin", 1.0 / wmt.max(), r, evidence="1 / ||W_m T||_inf"))
+            kk = int(np.argmax(ks))
+            rows.append(quantity_row("ks_peak", ks.max(), r, evidence=f"max sigma-bar(K-hat S) at {omega[kk]:.4g} rad/s"))
+            is_base = all(axis_values(pr)[a] in ("*", axis_values(base)[a]) for a in pr) and loop == base["loop"]
+            for ds in rd["delta_structure"]:
+                N = n_matrix(d, rd["n12"][0])
+                rs = mussv(N[:2, :2], DELTA_BLK[ds], lower=is_base)
+                kk = int(np.argmax(rs.upper))
+                rows.append(quantity_row("rs_peak", rs.upper.max(), {**r, "delta_structure": ds}, evidence=(
+                    f"mu upper bound of N_11 = W_m T_1 ({ds} Delta) peaks at {omega[kk]:.4g} rad/s")))
+                for n12 in rd["n12"]:
+                    N = n_matrix(d, n12)
+                    blk = DELTA_BLK[ds] + [[2, 2]]
+                    rp = mussv(N, blk, lower=is_base)
+                    kk = int(np.argmax(rp.upper))
+                    rr = {**r, "delta_structure": ds, "n12": n12}
+                    rows.append(quantity_row("rp_peak", rp.upper.max(), rr, evidence=(
+                        f"mu upper bound of N ({ds} Delta, N_12 {n12}) peaks at {omega[kk]:.4g} rad/s, "
+                        f"lower bound there {rp.lower[kk] if is_base else float('nan'):.4g}")))
+                    ok = bool(npk.max() < 1 and rs.upper.max() < 1 and rp.upper.max() < 1)
+                    rows.append(quantity_row("all_achieved", ok, rr, evidence=(
+                        f"NP {npk.max():.3g}, RS {rs.upper.max():.3g}, RP {rp.upper.max():.3g} (all must be < 1); "
+                        f"{limit_ev}")))
+                    if is_base and ds == rd["delta_structure"][0] and n12 == rd["n12"][0]:
+                        curves.append(pd.DataFrame({"omega": omega, "np": npk, "rs_upper": rs.upper,
+                                                    "rs_lower": rs.lower, "rp_upper": rp.upper,
+                                                    "rp_lower": rp.lower, "ks": ks, "wmt": wmt,
+                                                    "limit": weight_limit(Wm, Wp, omega)}))
+    curves = pd.concat(curves, ignore_index=True) if curves else pd.DataFrame(
+        columns=["omega", "np", "rs_upper", "rs_lower", "rp_upper", "rp_lower", "ks", "wmt", "limit"])
+    return {"quantities": quantities_frame(rows), "curves": curves, "limit": limit_table}

@@ -1,0 +1,97 @@
+"""Invariants of the controller chain, each computed two independent ways."""
+
+import control
+import numpy as np
+import pytest
+
+from replication.controllers import eq40, eq44, g_star, order_analysis, siso_entry
+from replication.loops import closed_loop_maps, closed_loop_poles, loop_plant, physical_from_parameters
+from replication.modal import modal_model
+from replication.plant import PlantParameters, physical_plant, plant_tf
+from replication.registry import entry
+from replication.robust import freqresp, mussv
+from replication.rootlocus import root_locus
+from replication.stages.mu import closed_loop_frequency_data, n_matrix, weight_limit
+from replication.weights import multiplicative_weight, performance_weight_coefficients
+
+from .conftest import PAPER
+
+PRINTED = PlantParameters([1.15, 2.68], [0.83, -0.45], [10.2, 104.1])
+K40 = eq40(entry("eq40.K").parameters)
+K44 = eq44(entry("eq44.K_hat").parameters)
+W = np.logspace(-2, 3, 300)
+
+
+def test_controllers_as_printed():
+    s = np.array([0.3j, 2.0, 50j])
+    den = (s + 0.005) * (s + 0.14)
+    np.testing.assert_allclose(K40(s)[1, 0], (s + 0.51) / den)
+    np.testing.assert_allclose(K44(s)[0, 1], (s + 0.25) * (s ** 2 + 1200) / (den * (s + 10)))
+
+
+def test_mcmillan_degree_two_ways():
+    for K in (K40, K44):
+        by_residues = order_analysis(K).mcmillan_degree
+        minimal = control.minreal(control.ss(K), verbose=False).nstates
+        assert by_residues == minimal
+    assert order_analysis(K40).common_denominator_degree == 2
+    assert order_analysis(K44).common_denominator_degree == 3
+
+
+def test_g_star_is_eqs_42_43():
+    G = plant_tf(PRINTED)
+    gs = g_star(PRINTED)
+    s = 1j * np.array([1.0, 30.0])
+    np.testing.assert_allclose(gs[(1, 1)](s), G(s)[0, 0] + G(s)[0, 1])
+    np.testing.assert_allclose(gs[(2, 1)](s), gs[(1, 1)](s))
+    np.testing.assert_allclose(gs[(2, 2)](s), G(s)[1, 0] + G(s)[1, 1])
+
+
+def test_unit_gain_root_locus_equals_state_space_closed_loop():
+    for K in (K40, K44):
+        for ij in ((1, 1), (2, 2)):
+            L = siso_entry(K, *ij) * g_star(PRINTED)[ij]
+            rl = root_locus(np.squeeze(L.num[0][0]), np.squeeze(L.den[0][0]))
+            ss_poles = closed_loop_poles(g_star(PRINTED)[ij], siso_entry(K, *ij))
+            for p in rl.unit_gain_poles:
+                assert np.min(np.abs(ss_poles - p)) < 1e-6 * max(1, abs(p))
+
+
+def test_s_plus_t_is_identity_and_maps_agree():
+    Wm = multiplicative_weight(0.25, 1000, 50, 2)
+    Wp = performance_weight_coefficients(1 / 1.1, 1.82, 2e-4)
+    G = loop_plant("literal", PlantParameters(PRINTED.beta, PRINTED.eta, PRINTED.omega, zeta=0.01))
+    d = closed_loop_frequency_data(G, K44, Wm, Wp, 1.0, W)
+    np.testing.assert_allclose(d["S"] + d["T"], np.broadcast_to(np.eye(2), d["S"].shape), atol=1e-9)
+    maps = closed_loop_maps(G, K44)
+    np.testing.assert_allclose(np.moveaxis(freqresp(maps["S"], W), -1, 0), d["S"], rtol=1e-6, atol=1e-9)
+    np.testing.assert_allclose(np.moveaxis(freqresp(maps["KS"], W), -1, 0), d["KS"], rtol=1e-6, atol=1e-9)
+    # single full block: mu equals sigma-bar (NP of Eq. 24)
+    N = n_matrix(d, "eq28")
+    np.testing.assert_allclose(mussv(N[2:, 2:], [[2, 2]], lower=False).upper,
+                               np.linalg.svd(np.moveaxis(N[2:, 2:], -1, 0), compute_uv=False)[:, 0], rtol=1e-10)
+
+
+def test_weight_limit_bounds_any_controller():
+    """max(|W_p S|, |W_m T|) >= |W_p||W_m| / (|W_p| + |W_m|) for SISO loops with random controllers."""
+    Wm = multiplicative_weight(0.25, 1000, 50, 2)
+    Wp = performance_weight_coefficients(1 / 1.1, 1.82, 2e-4)
+    G = control.tf([1.0], [1.0, 0.4, 4.0])
+    rng = np.random.default_rng(0)
+    lim = weight_limit(Wm, Wp, W)
+    for _ in range(5):
+        K = control.tf(rng.uniform(0.1, 5, 2), [1.0, rng.uniform(0.1, 5)])
+        L = freqresp(G * K, W)[0, 0]
+        S, T = 1 / (1 + L), L / (1 + L)
+        worst = np.maximum(np.abs(freqresp(Wp, W)[0, 0] * S), np.abs(freqresp(Wm, W)[0, 0] * T))
+        assert np.all(worst >= lim * (1 - 1e-12))
+
+
+def test_physical_plant_from_parameters_matches_modal_derivation():
+    """Eqs. 16-17 inverted (alpha = J/beta, gamma = eta/J) rebuild the Eqs. 9/13 plant."""
+    m = modal_model(**PAPER)
+    params = PlantParameters.from_modal(m)
+    a = physical_from_parameters(params, m.J_tot, m.phi_tip)
+    b = physical_plant(m)
+    s = np.array([0.5, 7.0, 90.0])
+    np.testing.assert_allclose(freqresp(a, s)[:, 0], freqresp(b, s)[[0, 3], 0], rtol=1e-9)

@@ -1,0 +1,84 @@
+CHAIN = CORE + pkg("controllers.py", "loops.py", "rootlocus.py", "weights.py", "stages/chain.py",
+                   "stages/plants.py")
+
+
+rule controllers:
+    """Orders and stability of the published controllers (Eqs. 40, 44)."""
+    input:
+        registry=REGISTRY,
+        code=CHAIN + pkg("stages/controllers.py"),
+    output:
+        quantities="results/controllers/quantities.csv",
+        residues="results/controllers/residues.csv",
+    params:
+        readings=config["readings"],
+    log:
+        "results/logs/controllers.log",
+    benchmark:
+        "results/benchmarks/controllers.tsv"
+    script:
+        "../scripts/controllers.py"
+
+
+rule stability:
+    """Closed loops of Eqs. 40 and 44 under every loop and plant reading (Fig. 7, Sec. 4.3 list)."""
+    input:
+        registry=REGISTRY,
+        parameters="results/plants/parameters.csv",
+        coefficients="results/modal/coefficients.csv",
+        code=CHAIN + pkg("stages/stability.py"),
+    output:
+        quantities="results/stability/quantities.csv",
+        poles="results/stability/poles.csv",
+    params:
+        readings=config["readings"],
+    log:
+        "results/logs/stability.log",
+    benchmark:
+        "results/benchmarks/stability.tsv"
+    script:
+        "../scripts/stability.py"
+
+
+rule rootlocus:
+    """Root loci of K_ij G*_ij for Eqs. 40 and 44 (Figs. 8, 9)."""
+    input:
+        registry=REGISTRY,
+        parameters="results/plants/parameters.csv",
+        code=CHAIN + pkg("stages/rootlocus.py"),
+    output:
+        quantities="results/rootlocus/quantities.csv",
+        unit_gain="results/rootlocus/unit_gain.csv",
+        loci="results/rootlocus/loci.csv",
+    params:
+        readings=config["readings"],
+    log:
+        "results/logs/rootlocus.log",
+    benchmark:
+        "results/benchmarks/rootlocus.tsv"
+    script:
+        "../scripts/rootlocus.py"
+
+
+rule mu:
+    """NP, RS, RP, ||W_m T||, ||K S|| of Eq. 44 and the limit of the printed weights (Figs. 10, 13)."""
+    input:
+        registry=REGISTRY,
+        parameters="results/plants/parameters.csv",
+        coefficients="results/modal/coefficients.csv",
+        code=CHAIN + pkg("stages/mu.py", "robust/__init__.py", "robust/mu.py", "robust/mu_upper.py",
+                         "robust/mu_lower.py", "robust/structure.py", "robust/lti.py"),
+    output:
+        quantities="results/mu/quantities.csv",
+        curves="results/mu/curves.csv",
+        limit="results/mu/limit.csv",
+    params:
+        readings=config["readings"],
+        weights=config["weights"],
+        mu_grid=config["mu_grid"],
+    log:
+        "results/logs/mu.log",
+    benchmark:
+        "results/benchmarks/mu.tsv"
+    script:
+        "../scripts/mu.py"
