@@ -9,7 +9,7 @@ import math
 
 import pandas as pd
 
-from .compare import DEFAULT_REL_TOL, compare
+from .compare import DEFAULT_REL_TOL, UNDEFINED, compare
 from .readings import ALL_AXES, ANY, axis_values, label
 
 CLAIM_COLUMNS = ("id", "location", "quantity", "reading", "published", "replicated", "unit",
@@ -18,6 +18,8 @@ CLAIM_COLUMNS = ("id", "location", "quantity", "reading", "published", "replicat
 
 
 def _replicated_value(row, rule):
+    if row["text"] == UNDEFINED:
+        return UNDEFINED
     if rule in ("digits", "at_most", "below"):
         v = row["value"]
         if isinstance(v, float) and math.isnan(v):

@@ -3,7 +3,9 @@
 Statuses, in the order they are decided:
 
 ``not-determinable``
-    The paper does not give the value (``published: null``).
+    The paper does not give the value (``published: null``), or the stage found
+    the quantity undefined under the reading (it reports :data:`UNDEFINED`, e.g.
+    the angle of a loop reading that has no angle).
 ``pending``
     The stage that computes the value does not exist yet, or produced no value.
 ``reproduced``
@@ -25,6 +27,8 @@ from decimal import ROUND_HALF_UP, Decimal
 from .registry import parse_number, printed_decimals
 
 STATUSES = ("reproduced", "close", "discrepant", "contradicted", "not-determinable", "pending")
+#: Value a stage reports for a quantity that its reading leaves undefined.
+UNDEFINED = "undefined"
 DEFAULT_REL_TOL = 0.02
 _TRUE = {"true", "holds", "yes", "1"}
 _FALSE = {"false", "fails", "no", "0"}
@@ -111,6 +115,8 @@ def compare(published, replicated, rule, rel_tol=DEFAULT_REL_TOL, available=True
     shown = "" if replicated is None else str(replicated)
     if published is None:
         return Comparison("not-determinable", shown, reason="the paper does not give this value")
+    if isinstance(replicated, str) and replicated == UNDEFINED:
+        return Comparison("not-determinable", UNDEFINED, reason="undefined under this reading (see evidence)")
     if not available or replicated is None or (isinstance(replicated, float) and math.isnan(replicated)):
         where = f"stage {stage!r}" if stage else "its stage"
         return Comparison("pending", shown, reason=f"{where} has not computed it yet")

@@ -174,3 +174,19 @@ def ks_figure(curves, caption=""):
         ax.set_title(wrap(caption, 90), fontsize=9)
         fig.tight_layout()
     return fig
+
+
+def time_figure(curves, columns, labels, ylabel, caption="", scale=1.0):
+    """Time responses (replicated Figs. 7, 11, 12, 14) on a symmetric-log axis, so that
+    diverging (unstable) responses stay readable."""
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(8, 4.2))
+        for col, lab, style in zip(columns, labels, ("-", "--", ":")):
+            ax.plot(curves["t"], scale * curves[col], style, label=lab)
+        ax.set_yscale("symlog", linthresh=1e-3 if scale == 1.0 else 1.0)
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel(ylabel)
+        ax.legend(fontsize=8)
+        ax.set_title(wrap(caption, 90), fontsize=9)
+        fig.tight_layout()
+    return fig

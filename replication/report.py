@@ -25,6 +25,12 @@ CAPTIONS = {
     "fig06": "Figure 6. Relative errors |(G_p - G)/G| for 2^6 perturbed plants.",
     "fig06_envelope": "Figure 6 (envelope). l_1(omega) under each damping and relative-error "
                       "reading, against |W_m| of Eq. 38.",
+    "fig07": "Figure 7. Manipulator tip deflection after applying the robust controller designed in the first stage.",
+    "fig11": "Figure 11. Rotational angle response to the desired value theta_d = 35 deg for the nominal (solid line) "
+             "and uncertain (dashed line) plants.",
+    "fig12": "Figure 12. Manipulator tip deflection after applying the optimal robust controller for nominal (circles) "
+             "and uncertain plants (solid line).",
+    "fig14": "Figure 14. Required motor torque for the nominal (circles) and uncertain (solid line) plants.",
     "fig08": "Figure 8. The root locus of the transfer functions (a) K11 G*11 (or K21 G*21) and "
              "(b) K22 G*22 (or K12 G*12).",
     "fig09": "Figure 9. The root locus of the transfer functions (a) K-hat11 G*11 (or K-hat21 G*21) and "

@@ -75,3 +75,9 @@ def test_digits_properties(pub, rel, tol):
         assert c.status == "close"
     elif p != 0 and abs(value - p) > tol * abs(p) * (1 + 1e-12):
         assert c.status == "discrepant"
+
+
+def test_undefined_under_a_reading_is_not_determinable():
+    from replication.compare import UNDEFINED
+    for rule, pub in (("digits", "1.5"), ("holds", "holds"), ("at_most", "10")):
+        assert compare(pub, UNDEFINED, rule).status == "not-determinable"

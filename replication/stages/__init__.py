@@ -6,4 +6,5 @@ of :data:`replication.tables.QUANTITY_COLUMNS`, which the claims stage reads.
 """
 
 #: Stages that exist. A registry entry naming another stage is `pending`.
-AVAILABLE = ("modal", "plants", "uncertainty", "controllers", "stability", "rootlocus", "mu")
+AVAILABLE = ("modal", "plants", "uncertainty", "controllers", "stability", "rootlocus", "mu",
+             "timeresp")

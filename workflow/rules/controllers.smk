@@ -82,3 +82,24 @@ rule mu:
         "results/benchmarks/mu.tsv"
     script:
         "../scripts/mu.py"
+
+
+rule timeresp:
+    """Angle, tip deflection and torque after a 35 degree step (Figs. 7, 11, 12, 14)."""
+    input:
+        registry=REGISTRY,
+        parameters="results/plants/parameters.csv",
+        coefficients="results/modal/coefficients.csv",
+        code=CHAIN + pkg("timeresp.py", "modal.py", "stages/timeresp.py"),
+    output:
+        quantities="results/timeresp/quantities.csv",
+        curves="results/timeresp/curves.csv",
+    params:
+        readings=config["readings"],
+        model=config["model"],
+    log:
+        "results/logs/timeresp.log",
+    benchmark:
+        "results/benchmarks/timeresp.tsv"
+    script:
+        "../scripts/timeresp.py"

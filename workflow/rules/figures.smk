@@ -47,3 +47,20 @@ rule figure_fig10_13:
         "results/logs/figure_fig10_13.log",
     script:
         "../scripts/figure_fig10_13.py"
+
+
+rule figure_time:
+    """Replicated Figs. 7, 11, 12 and 14 (physical loop reading)."""
+    input:
+        curves="results/timeresp/curves.csv",
+        code=pkg("figures.py"),
+    output:
+        fig07="figures/fig07.png",
+        fig11="figures/fig11.png",
+        fig12="figures/fig12.png",
+        fig14="figures/fig14.png",
+        svg=["figures/fig07.svg", "figures/fig11.svg", "figures/fig12.svg", "figures/fig14.svg"],
+    log:
+        "results/logs/figure_time.log",
+    script:
+        "../scripts/figure_time.py"

@@ -1,0 +1,152 @@
+"""Stage ``timeresp``: angle step 0 -> theta_d (Fig. 11), tip deflection (Figs. 7, 12)
+and torque (Fig. 14) for the nominal and perturbed plants, against the spec of Eq. 39.
+
+Under the ``literal`` loop reading the loop of Eq. 41 has neither theta nor the
+torque as a signal, so these quantities are undefined there; the ``physical``
+reading simulates the single-torque arm of Eqs. 9 and 13.
+"""
+
+import control
+import numpy as np
+import pandas as pd
+
+from ..compare import UNDEFINED
+from ..loops import closed_loop_maps, closed_loop_poles, loop_plant
+from ..plant import stability_class
+from ..readings import axis_values, baseline, downstream_plant_readings
+from ..registry import entry
+from ..tables import quantities_frame, quantity_row
+from ..timeresp import decays, simulate, step_metrics
+from . import paper
+from .chain import arm_geometry, nominal, perturbed, published_controllers
+
+HORIZON = 20.0   # s
+N_STEPS = 2001
+#: The spec of Sec. 4.2: overshoot <= 10 %, rise time "about 1.5 s" (taken as <= 1.5 s + 20 %),
+#: zero steady-state error (taken as |e| <= 1 % of theta_d).
+SPEC = {"overshoot": 10.0, "rise_time": 1.8, "ss_error_fraction": 0.01}
+
+QUANTITIES = ("overshoot_nominal", "rise_time_nominal", "ss_error_nominal", "settling_time_nominal",
+              "peak_torque_nominal", "spec_met_nominal", "spec_met_perturbed", "tip_vibration_suppressed",
+              "tip_perturbed_larger", "torque_perturbed_larger", "higher_modes_negligible")
+
+
+def responses(G_loop, K, theta_d, t):
+    """(stable, theta, y_tip, tau) of the physical loop for the step r = [theta_d, 0]."""
+    maps = closed_loop_maps(G_loop, K)
+    stable = stability_class(closed_loop_poles(G_loop, K)) == "stable"
+    u = np.vstack([np.full_like(t, theta_d), np.zeros_like(t)])
+    with np.errstate(all="ignore"):
+        y = simulate(maps["T"], t, u)
+        tau = np.sum(simulate(maps["KS"], t, u), axis=0)
+    return stable, y[0], y[1], tau
+
+
+#: Mode 3 is negligible when it changes theta and y(l) by less than this fraction of their peaks.
+HIGHER_MODE_TOL = 0.05
+
+
+def higher_modes(config, K, theta_d, t, registry=None):
+    """Compare the physical loop with 2 and with 3 modes (modal model, literal modal reading).
+
+    Returns
+    -------
+    (value, evidence)
+        True/False, or :data:`UNDEFINED` when either closed loop is unstable.
+    """
+    from ..beam import beam_data
+    from ..modal import modal_model
+    from ..plant import physical_plant
+    from ..readings import MODAL_AXES
+    rd = config["readings"]
+    lit = {a: rd[a][0] for a in MODAL_AXES}
+    b = beam_data(paper.section(config, registry), paper.printed_beam(registry), paper.payload_mass(config, registry),
+                  paper.motor_ratio(registry), lit["beam_data"])
+    out = []
+    for n in (2, 3):
+        m = modal_model(**b.modal_kwargs(), n_modes=n, lambdas=lit["lambdas"], normalisation=lit["normalisation"],
+                        payload_term=lit["payload_term"])
+        P = physical_plant(m)
+        P2 = control.ss(P.A, P.B, P.C[[0, n + 1]], P.D[[0, n + 1]]) * control.ss([], [], [], [[1.0, 1.0]])
+        out.append(responses(P2, K, theta_d, t))
+    (s2, th2, tip2, _), (s3, th3, tip3, _) = out
+    if not (s2 and s3):
+        return UNDEFINED, (f"the closed loop with 2 modes is {'stable' if s2 else 'unstable'} and with 3 modes "
+                           f"{'stable' if s3 else 'unstable'}: the comparison needs both stable")
+    d_th = np.max(np.abs(th3 - th2)) / np.max(np.abs(th2))
+    d_tip = np.max(np.abs(tip3 - tip2)) / max(np.max(np.abs(tip2)), 1e-300)
+    return bool(max(d_th, d_tip) <= HIGHER_MODE_TOL), (
+        f"adding mode 3 changes theta by {100 * d_th:.2g} % and y(l) by {100 * d_tip:.2g} % of their peaks "
+        f"(negligible if <= {100 * HIGHER_MODE_TOL:g} %)")
+
+
+def spec_met(m, theta_d):
+    return bool(m.bounded and m.overshoot <= SPEC["overshoot"] and m.rise_time <= SPEC["rise_time"]
+                and abs(m.ss_error) <= SPEC["ss_error_fraction"] * theta_d)
+
+
+def compute(config, parameters, coefficients, registry=None):
+    """Tables of the timeresp stage: ``quantities`` and ``curves`` (literal plant reading, physical loop)."""
+    Ks = published_controllers(registry)
+    theta_d = np.deg2rad(float(entry("fig11.step_input", registry).published))
+    t = np.linspace(0.0, HORIZON, N_STEPS)
+    rd = config["readings"]
+    base = baseline(rd)
+    rows, curves = [], []
+    hm = None
+    for pr in downstream_plant_readings(rd):
+        G = nominal(parameters, pr)
+        Gp = perturbed(G, registry)
+        J, phi = arm_geometry(pr, coefficients, registry)
+        for loop in rd["loop"]:
+            r = {**pr, "loop": loop}
+            if loop == "literal":
+                ev = ("the literal loop (unity feedback of Eq. 41's G, outputs Q_1, Q_2) has no angle theta "
+                      "and no torque signal")
+                for q in QUANTITIES:
+                    if q != "higher_modes_negligible":
+                        rows.append(quantity_row(q, UNDEFINED, r, evidence=ev))
+                if not any(rw["quantity"] == "higher_modes_negligible" and rw["loop"] == "literal" for rw in rows):
+                    rows.append(quantity_row("higher_modes_negligible", UNDEFINED, {"loop": loop}, evidence=ev))
+                continue
+            Gl, Gpl = loop_plant(loop, G, J, phi), loop_plant(loop, Gp, J, phi)
+            s_n, th_n, tip_n, tau_n = responses(Gl, Ks["eq44"], theta_d, t)
+            s_p, th_p, tip_p, tau_p = responses(Gpl, Ks["eq44"], theta_d, t)
+            m_n, m_p = step_metrics(t, th_n, theta_d, s_n), step_metrics(t, th_p, theta_d, s_p)
+            why = (f"closed loop with Eq. 44 is {'stable' if s_n else 'unstable'} (nominal) / "
+                   f"{'stable' if s_p else 'unstable'} (perturbed); max Re nominal "
+                   f"{closed_loop_poles(Gl, Ks['eq44']).real.max():.3g}")
+            rows.append(quantity_row("overshoot_nominal", m_n.overshoot, r, evidence=why))
+            rows.append(quantity_row("rise_time_nominal", m_n.rise_time, r, evidence=why))
+            rows.append(quantity_row("ss_error_nominal", np.rad2deg(m_n.ss_error) if m_n.bounded else np.inf, r,
+                                     evidence=why))
+            rows.append(quantity_row("settling_time_nominal", m_n.settling_time, r, evidence=why))
+            peak_n = float(np.max(np.abs(tau_n))) if s_n else np.inf
+            rows.append(quantity_row("peak_torque_nominal", peak_n, r, evidence=why))
+            spec_txt = (f"spec: overshoot <= {SPEC['overshoot']:g} %, rise <= {SPEC['rise_time']:g} s, "
+                        f"|e_ss| <= {100 * SPEC['ss_error_fraction']:g} % of theta_d; ")
+            rows.append(quantity_row("spec_met_nominal", spec_met(m_n, theta_d), r, evidence=spec_txt + why))
+            rows.append(quantity_row("spec_met_perturbed", spec_met(m_p, theta_d), r, evidence=spec_txt + why))
+            rows.append(quantity_row("tip_vibration_suppressed", bool(s_n and decays(t, tip_n)), r, evidence=why))
+            if s_n and s_p:
+                rms_n, rms_p = np.sqrt(np.mean(tip_n ** 2)), np.sqrt(np.mean(tip_p ** 2))
+                rows.append(quantity_row("tip_perturbed_larger", bool(rms_p > rms_n), r,
+                                         evidence=f"RMS tip deflection nominal {rms_n:.3g} m, perturbed {rms_p:.3g} m"))
+                pk_p = float(np.max(np.abs(tau_p)))
+                rows.append(quantity_row("torque_perturbed_larger", bool(pk_p > peak_n), r,
+                                         evidence=f"peak torque nominal {peak_n:.3g} N m, perturbed {pk_p:.3g} N m"))
+            else:
+                ev = "a comparison of amplitudes is undefined when a closed loop is unstable: " + why
+                rows.append(quantity_row("tip_perturbed_larger", UNDEFINED, r, evidence=ev))
+                rows.append(quantity_row("torque_perturbed_larger", UNDEFINED, r, evidence=ev))
+            if hm is None:  # independent of the plant reading: computed once
+                hm = higher_modes(config, Ks["eq44"], theta_d, t, registry)
+                rows.append(quantity_row("higher_modes_negligible", hm[0], {"loop": loop}, evidence=hm[1]))
+            is_base = all(axis_values(pr)[a] in ("*", axis_values(base)[a]) for a in pr) and loop == "physical"
+            if is_base:
+                s40, th40, tip40, tau40 = responses(Gpl, Ks["eq40"], theta_d, t)
+                curves.append(pd.DataFrame({"t": t, "theta_nominal": th_n, "theta_perturbed": th_p,
+                                            "tip_nominal": tip_n, "tip_perturbed": tip_p, "tau_nominal": tau_n,
+                                            "tau_perturbed": tau_p, "tip_eq40_perturbed": tip40}))
+    curves = pd.concat(curves, ignore_index=True) if curves else pd.DataFrame()
+    return {"quantities": quantities_frame(rows), "curves": curves}

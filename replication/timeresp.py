@@ -1,0 +1,61 @@
+"""Step responses and their metrics (Figs. 11, 12, 14 and the spec of Eq. 39)."""
+
+from dataclasses import dataclass
+
+import control
+import numpy as np
+
+
+@dataclass(frozen=True)
+class StepMetrics:
+    """Metrics of a step response y(t) toward ``target``.
+
+    Attributes
+    ----------
+    overshoot : float
+        100 (max y - target) / target [%] (inf when unbounded).
+    rise_time : float
+        10 % to 90 % of the target [s] (inf if never reached).
+    settling_time : float
+        Last time |y - target| > 2 % of the target [s].
+    ss_error : float
+        target - y(t_end), in the units of y.
+    bounded : bool
+        False when the response grows without bound (closed loop unstable).
+    """
+
+    overshoot: float
+    rise_time: float
+    settling_time: float
+    ss_error: float
+    bounded: bool
+
+
+def step_metrics(t, y, target, stable):
+    """Metrics of ``y`` on ``t`` for a step to ``target``; ``stable`` from the closed-loop poles."""
+    y = np.asarray(y, dtype=float)
+    if not stable or not np.all(np.isfinite(y)):
+        return StepMetrics(np.inf, np.inf, np.inf, np.inf, False)
+    over = 100.0 * (np.max(y) - target) / target
+    def first(level):
+        k = np.flatnonzero(y >= level * target)
+        return t[k[0]] if k.size else np.inf
+    rise = first(0.9) - first(0.1)
+    outside = np.flatnonzero(np.abs(y - target) > 0.02 * abs(target))
+    settle = t[outside[-1]] if outside.size else 0.0
+    return StepMetrics(float(over), float(rise), float(settle), float(target - y[-1]), True)
+
+
+def simulate(sys, t, u):
+    """Response of ``sys`` to inputs ``u`` (inputs, time) on ``t``; (outputs, time)."""
+    r = control.forced_response(control.ss(sys), T=t, U=u)
+    return np.atleast_2d(r.outputs)
+
+
+def decays(t, y, tail=0.2, ratio=0.02):
+    """True when max |y| over the last ``tail`` of the horizon is below ``ratio`` of max |y|."""
+    y = np.abs(np.asarray(y, dtype=float))
+    if not np.all(np.isfinite(y)) or y.max() == 0:
+        return bool(np.all(np.isfinite(y)))
+    k = int(len(t) * (1 - tail))
+    return bool(y[k:].max() <= ratio * y.max())

@@ -1,0 +1,35 @@
+"""Step-response metrics against closed forms of a second-order system."""
+
+import control
+import numpy as np
+import pytest
+
+from replication.timeresp import decays, simulate, step_metrics
+
+
+@pytest.mark.parametrize("zeta", [0.2, 0.5, 0.7])
+def test_second_order_overshoot_and_final_value(zeta):
+    wn = 3.0
+    sys = control.tf([wn ** 2], [1, 2 * zeta * wn, wn ** 2])
+    t = np.linspace(0, 30, 30001)
+    y = simulate(sys, t, np.ones((1, t.size)) * 2.0)[0]
+    m = step_metrics(t, y, 2.0, stable=True)
+    assert m.overshoot == pytest.approx(100 * np.exp(-np.pi * zeta / np.sqrt(1 - zeta ** 2)), rel=1e-3)
+    # final value of a step response equals the DC gain times the step
+    assert y[-1] == pytest.approx(2.0 * control.dcgain(sys), rel=1e-6)
+    assert abs(m.ss_error) < 1e-6
+
+
+def test_first_order_rise_time_closed_form():
+    tau = 0.5
+    t = np.linspace(0, 10, 100001)
+    y = simulate(control.tf([1], [tau, 1]), t, np.ones((1, t.size)))[0]
+    assert step_metrics(t, y, 1.0, True).rise_time == pytest.approx(tau * np.log(9), rel=1e-3)
+
+
+def test_unstable_and_decay():
+    t = np.linspace(0, 5, 501)
+    m = step_metrics(t, np.exp(t), 1.0, stable=False)
+    assert not m.bounded and m.overshoot == np.inf
+    assert decays(t, np.exp(-3 * t) * np.sin(5 * t))
+    assert not decays(t, np.sin(5 * t))
