@@ -31,6 +31,12 @@ CAPTIONS = {
     "fig12": "Figure 12. Manipulator tip deflection after applying the optimal robust controller for nominal (circles) "
              "and uncertain plants (solid line).",
     "fig14": "Figure 14. Required motor torque for the nominal (circles) and uncertain (solid line) plants.",
+    "fig16": "Figure 16. Rotational angle response to the desired value theta_d = 35 deg for the nominal model after "
+             "implementation of the optimal robust controller (solid line) and a classical PID controller (dashed line).",
+    "fig17": "Figure 17. Manipulator tip deflection for the nominal model after implementation of the optimal robust "
+             "controller (solid line) and a classical PID controller (dashed line).",
+    "fig18": "Figure 18. Required motor torque for the nominal model after implementation of the optimal robust "
+             "controller (solid line) and a classical PID controller (dashed line).",
     "fig08": "Figure 8. The root locus of the transfer functions (a) K11 G*11 (or K21 G*21) and "
              "(b) K22 G*22 (or K12 G*12).",
     "fig09": "Figure 9. The root locus of the transfer functions (a) K-hat11 G*11 (or K-hat21 G*21) and "

@@ -148,5 +148,7 @@ def compute(config, parameters, coefficients, registry=None):
                 curves.append(pd.DataFrame({"t": t, "theta_nominal": th_n, "theta_perturbed": th_p,
                                             "tip_nominal": tip_n, "tip_perturbed": tip_p, "tau_nominal": tau_n,
                                             "tau_perturbed": tau_p, "tip_eq40_perturbed": tip40}))
-    curves = pd.concat(curves, ignore_index=True) if curves else pd.DataFrame()
+    curves = pd.concat(curves, ignore_index=True) if curves else pd.DataFrame(columns=[
+        "t", "theta_nominal", "theta_perturbed", "tip_nominal", "tip_perturbed", "tau_nominal", "tau_perturbed",
+        "tip_eq40_perturbed"])
     return {"quantities": quantities_frame(rows), "curves": curves}

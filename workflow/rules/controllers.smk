@@ -103,3 +103,24 @@ rule timeresp:
         "results/benchmarks/timeresp.tsv"
     script:
         "../scripts/timeresp.py"
+
+
+rule pid:
+    """PID of App. C tuned by minimum ITAE under a torque budget, against Eq. 44 (Figs. 16-18)."""
+    input:
+        registry=REGISTRY,
+        parameters="results/plants/parameters.csv",
+        coefficients="results/modal/coefficients.csv",
+        code=CHAIN + pkg("pid.py", "timeresp.py", "stages/pid.py", "stages/timeresp.py"),
+    output:
+        quantities="results/pid/quantities.csv",
+        gains="results/pid/gains.csv",
+        curves="results/pid/curves.csv",
+    params:
+        readings=config["readings"],
+    log:
+        "results/logs/pid.log",
+    benchmark:
+        "results/benchmarks/pid.tsv"
+    script:
+        "../scripts/pid.py"

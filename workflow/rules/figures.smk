@@ -64,3 +64,19 @@ rule figure_time:
         "results/logs/figure_time.log",
     script:
         "../scripts/figure_time.py"
+
+
+rule figure_pid:
+    """Replicated Figs. 16-18: robust controller against the tuned PID (nominal plant)."""
+    input:
+        curves="results/pid/curves.csv",
+        code=pkg("figures.py"),
+    output:
+        fig16="figures/fig16.png",
+        fig17="figures/fig17.png",
+        fig18="figures/fig18.png",
+        svg=["figures/fig16.svg", "figures/fig17.svg", "figures/fig18.svg"],
+    log:
+        "results/logs/figure_pid.log",
+    script:
+        "../scripts/figure_pid.py"
