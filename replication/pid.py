@@ -80,6 +80,11 @@ def itae_and_torque(P_theta, gains, theta_d, t):
     return float(np.trapezoid(t * np.abs(e), t)), float(np.max(np.abs(y[-1]))), True, y
 
 
+#: Samples of the tuning simulations (the ZOH discretisation is exact at any step; the
+#: final design is evaluated on the caller's grid).
+TUNING_SAMPLES = 401
+
+
 def tune_pid(P_theta, theta_d, t, budget, grid=7):
     """Minimum-ITAE PID with max |tau| <= ``budget``.
 
@@ -92,8 +97,10 @@ def tune_pid(P_theta, theta_d, t, budget, grid=7):
     PIDTuning
         ``stable`` is False when no grid point stabilises the loop.
     """
+    t_tune = np.linspace(t[0], t[-1], TUNING_SAMPLES)
+
     def cost(lg):
-        itae, peak, stable, _ = itae_and_torque(P_theta, np.exp(lg), theta_d, t)
+        itae, peak, stable, _ = itae_and_torque(P_theta, np.exp(lg), theta_d, t_tune)
         if not stable:
             return np.inf
         return itae * (1 + 1e3 * max(0.0, peak / budget - 1) ** 2)

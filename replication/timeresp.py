@@ -4,6 +4,7 @@ from dataclasses import dataclass
 
 import control
 import numpy as np
+import scipy.linalg
 
 
 @dataclass(frozen=True)
@@ -47,9 +48,33 @@ def step_metrics(t, y, target, stable):
 
 
 def simulate(sys, t, u):
-    """Response of ``sys`` to inputs ``u`` (inputs, time) on ``t``; (outputs, time)."""
-    r = control.forced_response(control.ss(sys), T=t, U=u)
-    return np.atleast_2d(r.outputs)
+    """Response of ``sys`` from rest to inputs ``u`` (inputs, time) on a uniform grid ``t``.
+
+    Zero-order-hold discretisation (Phi = e^{A dt}, Gamma = int_0^dt e^{A s} ds B, from
+    one matrix exponential), exact for inputs constant between samples such as steps.
+
+    Returns
+    -------
+    numpy.ndarray
+        Outputs (outputs, time).
+    """
+    sys = control.ss(sys)
+    t = np.asarray(t, dtype=float)
+    u = np.atleast_2d(np.asarray(u, dtype=float))
+    dt = np.diff(t)
+    if not np.allclose(dt, dt[0], rtol=1e-9, atol=0):
+        raise ValueError("simulate: expected a uniform time grid")
+    A, B, C, D = (np.asarray(M, dtype=float) for M in (sys.A, sys.B, sys.C, sys.D))
+    n, m = A.shape[0], B.shape[1]
+    E = scipy.linalg.expm(np.block([[A, B], [np.zeros((m, n + m))]]) * dt[0])
+    Phi, Gam = E[:n, :n], E[:n, n:]
+    x = np.zeros(n)
+    X = np.empty((t.size, n))
+    with np.errstate(over="ignore", invalid="ignore"):
+        for k in range(t.size):
+            X[k] = x
+            x = Phi @ x + Gam @ u[:, k]
+        return C @ X.T + D @ u
 
 
 def decays(t, y, tail=0.2, ratio=0.02):
