@@ -12,6 +12,7 @@ readings:
   controller_order: [exact, rounded]
   n12: [eq28, standard]
   delta_structure: [full, diagonal]
+  uncertainty_weight: [printed, ucover]
 model:
   payload_mass: null        # null: the paper's 0.25 kg
   uncertainty_box: null     # null: the paper's 25 %
@@ -27,5 +28,9 @@ mu_grid:
   w_min: 0.001
   w_max: 10000.0
   n_points: 800
+synthesis:
+  max_iter: 6
+  n_points: 300
+  accuracy_tol: 0.1
 comparison:
   rel_tol: 0.02

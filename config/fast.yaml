@@ -11,8 +11,12 @@ readings:
   controller_order: [exact, rounded]
   n12: [eq28]
   delta_structure: [full]
+  uncertainty_weight: [printed, ucover]
 grid:
   n_points: 300
   n_dense: 6
 mu_grid:
   n_points: 200
+synthesis:
+  max_iter: 2
+  n_points: 120

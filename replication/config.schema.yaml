@@ -82,6 +82,13 @@ properties:
         items: {enum: [eq28, standard]}
         description: N_12 of Eq. 28 as printed (W_u K S) or standard (W_m K S).
         default: [eq28, standard]
+      uncertainty_weight:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [printed, ucover]}
+        description: W_m of Eq. 38, or one fitted by ucover, for our own synthesis.
+        default: [printed, ucover]
       delta_structure:
         type: array
         minItems: 1
@@ -146,6 +153,20 @@ properties:
       w_min: {type: number, exclusiveMinimum: 0, description: "Lowest frequency, rad/s.", default: 0.001}
       w_max: {type: number, exclusiveMinimum: 0, description: "Highest frequency, rad/s.", default: 10000.0}
       n_points: {type: integer, minimum: 50, maximum: 100000, description: Log-spaced points., default: 800}
+  synthesis:
+    type: object
+    additionalProperties: false
+    description: Our own mu-synthesis of the paper's problem (Sec. 4.3).
+    default: {}
+    properties:
+      max_iter: {type: integer, minimum: 1, maximum: 30, description: DK iterations at most., default: 6}
+      n_points: {type: integer, minimum: 50, maximum: 5000, description: Log-spaced frequencies of the DK grid (plus points at the resonances)., default: 300}
+      accuracy_tol:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        description: A reduction is accurate when ||K - K_r||_inf <= this fraction of ||K||_inf (Fig. 15).
+        default: 0.1
   comparison:
     type: object
     additionalProperties: false

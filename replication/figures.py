@@ -190,3 +190,22 @@ def time_figure(curves, columns, labels, ylabel, caption="", scale=1.0):
         ax.set_title(wrap(caption, 90), fontsize=9)
         fig.tight_layout()
     return fig
+
+
+def bode_figure(bode, caption=""):
+    """Replicated Fig. 15: |K_ij| of the full-order and the reduced 2nd-order controller,
+    with Eq. 40 for comparison."""
+    with plt.rc_context(STYLE):
+        fig, axes = plt.subplots(2, 2, figsize=(9, 6.5), sharex=True)
+        for ax, entry in zip(axes.ravel(), ("K11", "K12", "K21", "K22")):
+            sel = bode[bode["entry"] == entry]
+            ax.loglog(sel["omega"], sel["full"], "-", label="full order (ours)")
+            ax.loglog(sel["omega"], sel["reduced"], "--", label="reduced, 2nd order (ours)")
+            ax.loglog(sel["omega"], sel["eq40"], ":", color="k", label="Eq. 40")
+            ax.set_title(entry, fontsize=9)
+        for ax in axes[1]:
+            ax.set_xlabel("frequency [rad/s]")
+        axes[0, 0].legend(fontsize=7)
+        fig.suptitle(wrap(caption), fontsize=10)
+        fig.tight_layout()
+    return fig

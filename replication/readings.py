@@ -100,6 +100,12 @@ AXES = {
         "scalar per input.",
         {"full": "Delta a full complex 2 x 2 block", "diagonal": "Delta = diag(delta_1, delta_2), complex"},
         "RS and RP mu"),
+    "uncertainty_weight": Axis(
+        "uncertainty_weight", "Eq. 38 is said to bound the relative errors of the 64 plants (Fig. 6); it does not "
+        "(see eq38.bounds). Does our own synthesis change with a weight that does?",
+        {"printed": "W_m of Eq. 38", "ucover": "an order-2 weight fitted by ucover to the 64 corner plants "
+                                               "(sigma-bar form, finite grid points only)"},
+        "our own mu-synthesis and its reductions"),
 }
 
 MODAL_AXES = ("lambdas", "normalisation", "beam_data", "payload_term")

@@ -649,8 +649,9 @@ entries:
   unit: "-"
   kind: qualitative
   rule: holds
-  stage: reduction
+  stage: synthesis
   replicated: {quantity: reduction_accurate}
+  note: The paper's 16th-order controller is not printed; the claim is tested on this project's own mu-synthesis controller.
 
 # --------------------------------------------------------------- App. C: PID
 - id: pid.gains

@@ -31,6 +31,8 @@ CAPTIONS = {
     "fig12": "Figure 12. Manipulator tip deflection after applying the optimal robust controller for nominal (circles) "
              "and uncertain plants (solid line).",
     "fig14": "Figure 14. Required motor torque for the nominal (circles) and uncertain (solid line) plants.",
+    "fig15": "Figure 15. Bode diagrams of K11 (a), K12 (b), K21 (c), and K22 (d) of the 16-order (solid line) and "
+             "reduced second order (dashed line) robust controllers.",
     "fig16": "Figure 16. Rotational angle response to the desired value theta_d = 35 deg for the nominal model after "
              "implementation of the optimal robust controller (solid line) and a classical PID controller (dashed line).",
     "fig17": "Figure 17. Manipulator tip deflection for the nominal model after implementation of the optimal robust "

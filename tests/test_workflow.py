@@ -99,7 +99,7 @@ def test_workflow_end_to_end(tmp_path):
             assert e.stage in AVAILABLE or e.published is None, row["id"]
     # the readings of config/fast.yaml: two lambda options give two rows for Eq. 31
     assert set(claims.loc[claims["id"] == "eq31.beta1", "lambdas"]) == {"printed", "exact"}
-    for stem in ("fig06", "fig06_envelope", "fig07", "fig08", "fig09", "fig10", "fig11", "fig12", "fig13", "fig14",
+    for stem in ("fig06", "fig06_envelope", "fig07", "fig08", "fig09", "fig10", "fig11", "fig12", "fig13", "fig14", "fig15",
                  "fig16", "fig17", "fig18"):
         for ext in ("png", "svg"):
             assert (tmp_path / "figures" / f"{stem}.{ext}").stat().st_size > 1000

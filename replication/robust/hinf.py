@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import control
 import numpy as np
+import scipy.linalg
 import slycot
 
 from .lti import hinfnorm, invariant_zeros, is_stable, lft_lower, ssdata
@@ -54,14 +55,21 @@ def _check_assumptions(A, B1, B2, C1, C2, D12, D21, tol):
     if D21.shape[0] and np.linalg.matrix_rank(D21, tol * max(1, np.abs(D21).max())) < D21.shape[0]:
         raise HinfError(f"hinfsyn: D21 ({D21.shape[0]}x{D21.shape[1]}) must have full row rank "
                         f"(assumption A2); it has rank {np.linalg.matrix_rank(D21)}")
-    lam = np.linalg.eigvals(A) if n else np.array([])
-    for l in lam[lam.real >= -tol * np.maximum(1, np.abs(lam))]:
-        if np.linalg.matrix_rank(np.hstack([A - l * np.eye(n), B2]), 1e-8 * max(1, np.abs(A).max())) < n:
-            raise HinfError(f"hinfsyn: (A, B2) is not stabilizable: mode {l:.6g} cannot be moved by u "
-                            "(assumption A1)")
-        if np.linalg.matrix_rank(np.vstack([A - l * np.eye(n), C2]), 1e-8 * max(1, np.abs(A).max())) < n:
-            raise HinfError(f"hinfsyn: (C2, A) is not detectable: mode {l:.6g} is not seen by y "
-                            "(assumption A1)")
+    if n:
+        # PBH in eigenvector form, scale-aware: mode l is uncontrollable from u when its left
+        # eigenvector w has w^H B2 = 0, unobservable from y when C2 v = 0 (relative to the norms).
+        lam, W, V = scipy.linalg.eig(A, left=True, right=True)
+        nb, nc = max(np.linalg.norm(B2), 1e-300), max(np.linalg.norm(C2), 1e-300)
+        for k, l in enumerate(lam):
+            if l.real < -tol * max(1.0, abs(l)):
+                continue
+            w, v = W[:, k] / np.linalg.norm(W[:, k]), V[:, k] / np.linalg.norm(V[:, k])
+            if np.linalg.norm(np.conj(w) @ B2) <= 1e-9 * nb:
+                raise HinfError(f"hinfsyn: (A, B2) is not stabilizable: mode {l:.6g} cannot be moved by u "
+                                "(assumption A1)")
+            if np.linalg.norm(C2 @ v) <= 1e-9 * nc:
+                raise HinfError(f"hinfsyn: (C2, A) is not detectable: mode {l:.6g} is not seen by y "
+                                "(assumption A1)")
     for name, zs in (("A3: (A, B2, C1, D12)", invariant_zeros(A, B2, C1, D12)),
                      ("A4: (A, B1, C2, D21)", invariant_zeros(A, B1, C2, D21))):
         on_axis = zs[np.abs(zs.real) <= 1e-7 * np.maximum(1, np.abs(zs))]
@@ -82,6 +90,10 @@ def _attempt(P, nmeas, ncon, gamma, dims):
     CL = lft_lower(P, K, nmeas, ncon)
     if not is_stable(CL):
         return None
+    # SB10FD can return a stabilising controller that misses gamma by orders of magnitude
+    # when the problem is ill-conditioned: feasibility is a verified norm, not the error flag.
+    if not hinfnorm(CL)[0] <= gamma * (1 + 1e-6):
+        return None
     return K, CL
 
 
@@ -89,8 +101,9 @@ def hinfsyn(P, nmeas, ncon, gamma=None, gamma_max=1e6, rtol=1e-3, margin=0.005, 
     """H-infinity optimal controller, like MATLAB's ``hinfsyn``.
 
     The gamma search is a bisection in log(gamma) on SB10FD: a gamma counts as
-    feasible only when SB10FD returns a controller *and* the closed loop is
-    stable (SB10FD can return without error for an infeasible gamma). The
+    feasible only when SB10FD returns a controller, the closed loop is stable,
+    and its H-infinity norm (AB13DD) is at most gamma: SB10FD can return
+    without error for an infeasible gamma, or a controller far from it. The
     controller is then designed at (1 + margin) times the smallest feasible
     gamma found, at most 1 % above the optimum, and its achieved closed-loop
     norm is computed by AB13DD.

@@ -7,4 +7,4 @@ of :data:`replication.tables.QUANTITY_COLUMNS`, which the claims stage reads.
 
 #: Stages that exist. A registry entry naming another stage is `pending`.
 AVAILABLE = ("modal", "plants", "uncertainty", "controllers", "stability", "rootlocus", "mu",
-             "timeresp", "pid")
+             "timeresp", "pid", "synthesis")

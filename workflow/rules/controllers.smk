@@ -124,3 +124,30 @@ rule pid:
         "results/benchmarks/pid.tsv"
     script:
         "../scripts/pid.py"
+
+
+rule synthesis:
+    """Our own DK-iteration mu-synthesis of the paper's problem, its reductions (Fig. 15)."""
+    input:
+        registry=REGISTRY,
+        parameters="results/plants/parameters.csv",
+        code=CHAIN + pkg("interconnection.py", "uncertainty.py", "stages/synthesis.py", "robust/__init__.py",
+                         "robust/dk.py", "robust/hinf.py", "robust/fitmag.py", "robust/ucover.py",
+                         "robust/reduce.py", "robust/mu.py", "robust/mu_upper.py", "robust/mu_lower.py",
+                         "robust/lti.py", "robust/structure.py"),
+    output:
+        quantities="results/synthesis/quantities.csv",
+        history="results/synthesis/history.csv",
+        hsv="results/synthesis/hsv.csv",
+        bode="results/synthesis/bode.csv",
+    params:
+        readings=config["readings"],
+        model=config["model"],
+        weights=config["weights"],
+        synthesis=config["synthesis"],
+    log:
+        "results/logs/synthesis.log",
+    benchmark:
+        "results/benchmarks/synthesis.tsv"
+    script:
+        "../scripts/synthesis.py"

@@ -80,3 +80,17 @@ rule figure_pid:
         "results/logs/figure_pid.log",
     script:
         "../scripts/figure_pid.py"
+
+
+rule figure_fig15:
+    """Replicated Fig. 15: Bode magnitudes of our full and reduced controllers."""
+    input:
+        bode="results/synthesis/bode.csv",
+        code=pkg("figures.py"),
+    output:
+        png="figures/fig15.png",
+        svg="figures/fig15.svg",
+    log:
+        "results/logs/figure_fig15.log",
+    script:
+        "../scripts/figure_fig15.py"

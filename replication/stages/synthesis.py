@@ -1,0 +1,120 @@
+"""Stage ``synthesis``: our own mu-synthesis of the paper's problem (Sec. 4.3, Figs. 3-4,
+Eq. 28), its reductions to 2nd and 3rd order (Fig. 15), and the comparison with Eq. 40.
+
+The generalised plant is :func:`replication.interconnection.generalized_plant` with
+W_m (printed, or fitted by ``ucover``) and W_p of Eq. 39. The undamped plant needs
+no shift: its imaginary-axis modes are controllable from u and observable from y,
+and no invariant zero lies on the axis (``hinfsyn`` checks and would say so).
+"""
+
+import control
+import numpy as np
+import pandas as pd
+
+from ..interconnection import generalized_plant
+from ..plant import corner_plants, freqresp, plant_ss, poles
+from ..readings import axis_values, baseline, downstream_plant_readings
+from ..robust import freqresp as ss_freqresp
+from ..compare import UNDEFINED
+from ..robust import HinfError, hinfnorm, musyn, reduce, ucover
+from ..tables import quantities_frame, quantity_row
+from ..uncertainty import frequency_grid
+from . import paper
+from .chain import nominal, published_controllers, weights
+
+REDUCED_ORDERS = (2, 3)
+
+
+def dk_grid(G, n_points):
+    """Log grid over 1e-3..1e4 rad/s plus 15 points within 3 % of each pole of G."""
+    w = [np.logspace(-3, 4, n_points)]
+    for p in np.abs(poles(G)):
+        if p > 0:
+            w.append(p * np.linspace(0.97, 1.03, 15))
+    return np.unique(np.concatenate(w))
+
+
+def fitted_weight(G, box, order=2):
+    """ucover's order-2 input-multiplicative weight for the 64 corner plants of G."""
+    corners = corner_plants(G, box)
+    omega = frequency_grid([G] + corners, 1e-2, 1e4, 300, 6)
+    r = ucover([plant_ss(c) for c in corners], plant_ss(G), order, omega=omega)
+    return r
+
+
+def relative_hinf_error(K, Kr):
+    """||K - K_r||_inf / ||K||_inf by AB13DD."""
+    return hinfnorm(control.ss(K) - control.ss(Kr))[0] / hinfnorm(K)[0]
+
+
+def compute(config, parameters, registry=None):
+    """Tables of the synthesis stage: ``quantities``, ``history``, ``hsv`` and ``bode``."""
+    rd = config["readings"]
+    sy = config["synthesis"]
+    Wm_printed, Wp, _ = weights(config, registry)
+    K40 = published_controllers(registry)["eq40"]
+    box = paper.uncertainty_box(config, registry)
+    base = baseline(rd)
+    rows, hist, hsv_rows, bode = [], [], [], []
+    for pr in downstream_plant_readings(rd):
+        G = nominal(parameters, pr)
+        for wopt in rd["uncertainty_weight"]:
+            r = {**pr, "uncertainty_weight": wopt}
+            if wopt == "printed":
+                Wm, wev = Wm_printed, "W_m of Eq. 38"
+            else:
+                uc = fitted_weight(G, box)
+                Wm = uc.W
+                wd = np.logspace(-2, 4, 400)
+                ratio = np.abs(ss_freqresp(Wm, wd)[0, 0]) / np.abs(ss_freqresp(Wm_printed, wd)[0, 0])
+                wev = (f"ucover weight (uncovered: {uc.uncovered.size} grid points with unbounded relative error); "
+                       f"|W_fit| / |W_m of Eq. 38| ranges {ratio.min():.3g}..{ratio.max():.3g}")
+                rows.append(quantity_row("ucover_over_eq38_max", float(ratio.max()), r, evidence=wev))
+            P = generalized_plant(plant_ss(G), Wm, Wp)
+            omega = dk_grid(G, sy["n_points"])
+            try:
+                res = musyn(P, 2, 2, [[2, 2], [2, 2]], omega, max_iter=sy["max_iter"], verbose=False)
+            except (HinfError, RuntimeError) as exc:
+                ev = f"{wev}; no controller: {exc}"
+                for q in ("k_order", "synthesis_peak_mu", "reduction_accurate", "reduced_vs_eq40"):
+                    rows.append(quantity_row(q, UNDEFINED, r, evidence=ev))
+                continue
+            for _, h in res.history.iterrows():
+                hist.append({**axis_values(r), **h.to_dict()})
+            K = res.K
+            k_mu = int(np.argmax(res.mu.upper))
+            ev = (f"{wev}; best of {len(res.history)} DK iterations (iteration {res.best_iteration}): peak mu "
+                  f"{res.peak_mu:.4g} at {omega[k_mu]:.3g} rad/s; the printed weights force mu >= "
+                  f"|W_p||W_m|/(|W_p|+|W_m|) at low frequency for any controller")
+            rows.append(quantity_row("k_order", K.nstates, r, evidence=ev))
+            rows.append(quantity_row("synthesis_peak_mu", res.peak_mu, r, evidence=ev))
+            errs = {}
+            for order in REDUCED_ORDERS:
+                red = reduce(K, order)
+                errs[order] = relative_hinf_error(K, red.sys)
+                for k, h in enumerate(red.hsv):
+                    hsv_rows.append({**axis_values(r), "order": order, "index": k + 1, "hsv": h})
+                if order == 2:
+                    Kr2 = red.sys
+                    bound2 = red.error_bound
+            acc = errs[2] <= sy["accuracy_tol"]
+            rows.append(quantity_row("reduction_accurate", bool(acc), r, evidence=(
+                f"||K - K_2||_inf / ||K||_inf = {errs[2]:.3g} (accurate if <= {sy['accuracy_tol']:g}), "
+                f"3rd order {errs[3]:.3g}; a-priori bound 2 sum(tail HSV) = {bound2:.3g}, "
+                f"||K||_inf = {hinfnorm(K)[0]:.4g}; full order {K.nstates}")))
+            wb = np.logspace(-4, 3, 300)
+            d40 = np.max(np.abs(ss_freqresp(Kr2, wb) - ss_freqresp(K40, wb))) / np.max(np.abs(ss_freqresp(K40, wb)))
+            rows.append(quantity_row("reduced_vs_eq40", float(d40), r, evidence=(
+                "max over omega and entries of |K_2 - K_Eq40| / max |K_Eq40|; poles of K_2: " +
+                ", ".join(f"{p:.3g}" for p in np.linalg.eigvals(Kr2.A)))))
+            is_base = all(axis_values(pr)[a] in ("*", axis_values(base)[a]) for a in pr) and wopt == rd["uncertainty_weight"][0]
+            if is_base:
+                F, R = ss_freqresp(K, wb), ss_freqresp(Kr2, wb)
+                E = ss_freqresp(K40, wb)
+                for i in range(2):
+                    for j in range(2):
+                        bode.append(pd.DataFrame({"omega": wb, "entry": f"K{i + 1}{j + 1}", "full": np.abs(F[i, j]),
+                                                  "reduced": np.abs(R[i, j]), "eq40": np.abs(E[i, j])}))
+    return {"quantities": quantities_frame(rows), "history": pd.DataFrame(hist), "hsv": pd.DataFrame(hsv_rows),
+            "bode": pd.concat(bode, ignore_index=True) if bode else
+            pd.DataFrame(columns=["omega", "entry", "full", "reduced", "eq40"])}
