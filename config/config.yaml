@@ -32,5 +32,9 @@ synthesis:
   max_iter: 6
   n_points: 300
   accuracy_tol: 0.1
+montecarlo:
+  n: 200
+  chunks: 4
+  seed: 2026
 comparison:
   rel_tol: 0.02

@@ -20,3 +20,7 @@ mu_grid:
 synthesis:
   max_iter: 2
   n_points: 120
+montecarlo:
+  n: 8
+  chunks: 2
+  seed: 2026

@@ -167,6 +167,15 @@ properties:
         exclusiveMaximum: 1
         description: A reduction is accurate when ||K - K_r||_inf <= this fraction of ||K||_inf (Fig. 15).
         default: 0.1
+  montecarlo:
+    type: object
+    additionalProperties: false
+    description: Monte Carlo over the box of Eq. 37 (scatter/gather).
+    default: {}
+    properties:
+      n: {type: integer, minimum: 1, maximum: 1000000, description: Plants drawn., default: 200}
+      chunks: {type: integer, minimum: 1, maximum: 1000, description: Independent jobs the plants split into., default: 4}
+      seed: {type: integer, minimum: 0, description: Seed of the draws., default: 2026}
   comparison:
     type: object
     additionalProperties: false

@@ -2,6 +2,7 @@
 readings and provenance, rendered with jinja2 from the claims table."""
 
 import base64
+import re
 import datetime as _dt
 import html
 import importlib.metadata as _md
@@ -97,7 +98,26 @@ def axis_effects(claims, config):
     return out
 
 
-def build_context(claims, registry, config, figures, commit="unknown", generated=None):
+def figure_claims(key, registry):
+    """Ids of the registry claims whose location names the figure of ``key`` ("fig10" -> "Fig. 10")."""
+    m = re.match(r"fig(\d+)", key)
+    if not m:
+        return []
+    n = int(m.group(1))
+    pat = re.compile(rf"Figs?\. (\d+)(?:-(\d+))?")
+    out = []
+    for e in registry:
+        if e.is_input:
+            continue
+        for a, b in pat.findall(e.location):
+            lo, hi = int(a), int(b or a)
+            if lo <= n <= hi:
+                out.append(e.id)
+                break
+    return out
+
+
+def build_context(claims, registry, config, figures, commit="unknown", generated=None, montecarlo=None):
     """Everything the template shows.
 
     Parameters
@@ -147,8 +167,10 @@ def build_context(claims, registry, config, figures, commit="unknown", generated
         "n_claims": len(summary), "n_rows": len(claims), "statuses": STATUSES,
         "summary": summary, "inputs": inputs, "readings": readings,
         "rel_tol": config["comparison"]["rel_tol"],
-        "figures": [{"key": k, "caption": CAPTIONS.get(k, k), "src": _data_uri(p)}
-                    for k, p in figures.items()],
+        "figures": [{"key": k, "caption": CAPTIONS.get(k, k), "src": _data_uri(p),
+                     "claims": figure_claims(k, registry)} for k, p in figures.items()],
+        "montecarlo": [] if montecarlo is None else montecarlo.to_dict("records"),
+        "montecarlo_config": config.get("montecarlo", {}),
         "versions": versions(), "commit": commit,
         "config": yaml.safe_dump(config, sort_keys=False),
         "generated": generated or _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),

@@ -1,5 +1,6 @@
 """Claim evaluation and the report on small hand-made tables."""
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -59,3 +60,26 @@ def test_one_row_per_reading_and_pending_for_missing_stages():
 def test_existing_stage_without_the_quantity_is_an_error():
     with pytest.raises(ValueError, match="x.beta"):
         evaluate_claims(REG, {"modal": quantities_frame([quantity_row("eta", 0.83, index=1)])})
+
+
+def test_figure_claims_follow_locations():
+    from replication.registry import load_registry
+    from replication.report import figure_claims
+    reg = load_registry()
+    assert "fig10.NP" in figure_claims("fig10", reg)
+    assert "appc.angle_oscillatory" in figure_claims("fig16", reg)
+    assert "appc.ss_error" in figure_claims("fig17", reg)          # "Figs. 16-17"
+    assert figure_claims("fig06_envelope", reg) == figure_claims("fig06", reg)
+
+
+def test_montecarlo_chunks_partition_the_draws():
+    from replication.montecarlo import draw_plants
+    from replication.plant import PlantParameters
+    nom = PlantParameters([1.15, 2.68], [0.83, -0.45], [10.2, 104.1])
+    whole = draw_plants(nom, 0.25, 10, 7, 0, 1)
+    parts = [p for c in range(3) for p in draw_plants(nom, 0.25, 10, 7, c, 3)]
+    assert [k for k, _ in parts] == list(range(10))
+    for (_, a), (_, b) in zip(whole, parts):
+        assert np.allclose(a.beta, b.beta) and np.allclose(a.omega, b.omega)
+    for _, p in whole:
+        assert np.all(np.abs(p.beta / nom.beta - 1) <= 0.25)

@@ -104,6 +104,12 @@ def test_workflow_end_to_end(tmp_path):
         for ext in ("png", "svg"):
             assert (tmp_path / "figures" / f"{stem}.{ext}").stat().st_size > 1000
 
+    # the Monte Carlo scattered into the configured chunks and was gathered
+    assert sorted(p.name for p in (tmp_path / "results" / "montecarlo").glob("chunk_*.csv")) == \
+        ["chunk_0.csv", "chunk_1.csv"]
+    summary = pd.read_csv(tmp_path / "results" / "montecarlo" / "summary.csv")
+    assert set(summary["controller"]) >= {"eq40", "eq44"} and (summary["n"] == 8).all()
+
     again = replicate(tmp_path, "--configfile", str(cfg), "-n", "--cores", "2")
     assert again.returncode == 0
     assert "Nothing to be done" in again.stdout + again.stderr

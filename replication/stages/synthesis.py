@@ -42,6 +42,31 @@ def fitted_weight(G, box, order=2):
     return r
 
 
+def state_space_table(sys):
+    """A state-space system as a long table (matrix, row, col, value), exact to 17 digits."""
+    rows = []
+    for name in "ABCD":
+        M = np.atleast_2d(np.asarray(getattr(sys, name), dtype=float))
+        for (i, j), v in np.ndenumerate(M):
+            rows.append({"matrix": name, "row": i, "col": j, "value": repr(float(v))})
+    shape = {"A": (sys.nstates, sys.nstates), "B": (sys.nstates, sys.ninputs), "C": (sys.noutputs, sys.nstates),
+             "D": (sys.noutputs, sys.ninputs)}
+    rows += [{"matrix": f"shape_{k}", "row": v[0], "col": v[1], "value": "0"} for k, v in shape.items()]
+    return pd.DataFrame(rows)
+
+
+def state_space_from_table(df):
+    """Inverse of :func:`state_space_table`."""
+    mats = {}
+    for k in "ABCD":
+        sh = df[df["matrix"] == f"shape_{k}"].iloc[0]
+        M = np.zeros((int(sh["row"]), int(sh["col"])))
+        for _, r in df[df["matrix"] == k].iterrows():
+            M[int(r["row"]), int(r["col"])] = float(r["value"])
+        mats[k] = M
+    return control.ss(mats["A"], mats["B"], mats["C"], mats["D"])
+
+
 def relative_hinf_error(K, Kr):
     """||K - K_r||_inf / ||K||_inf by AB13DD."""
     return hinfnorm(control.ss(K) - control.ss(Kr))[0] / hinfnorm(K)[0]
@@ -56,6 +81,7 @@ def compute(config, parameters, registry=None):
     box = paper.uncertainty_box(config, registry)
     base = baseline(rd)
     rows, hist, hsv_rows, bode = [], [], [], []
+    controller = pd.DataFrame(columns=["matrix", "row", "col", "value"])
     for pr in downstream_plant_readings(rd):
         G = nominal(parameters, pr)
         for wopt in rd["uncertainty_weight"]:
@@ -109,6 +135,7 @@ def compute(config, parameters, registry=None):
                 ", ".join(f"{p:.3g}" for p in np.linalg.eigvals(Kr2.A)))))
             is_base = all(axis_values(pr)[a] in ("*", axis_values(base)[a]) for a in pr) and wopt == rd["uncertainty_weight"][0]
             if is_base:
+                controller = state_space_table(K)
                 F, R = ss_freqresp(K, wb), ss_freqresp(Kr2, wb)
                 E = ss_freqresp(K40, wb)
                 for i in range(2):
@@ -116,5 +143,6 @@ def compute(config, parameters, registry=None):
                         bode.append(pd.DataFrame({"omega": wb, "entry": f"K{i + 1}{j + 1}", "full": np.abs(F[i, j]),
                                                   "reduced": np.abs(R[i, j]), "eq40": np.abs(E[i, j])}))
     return {"quantities": quantities_frame(rows), "history": pd.DataFrame(hist), "hsv": pd.DataFrame(hsv_rows),
+            "controller": controller,
             "bode": pd.concat(bode, ignore_index=True) if bode else
             pd.DataFrame(columns=["omega", "entry", "full", "reduced", "eq40"])}

@@ -140,6 +140,7 @@ rule synthesis:
         history="results/synthesis/history.csv",
         hsv="results/synthesis/hsv.csv",
         bode="results/synthesis/bode.csv",
+        controller="results/synthesis/controller.csv",
     params:
         readings=config["readings"],
         model=config["model"],

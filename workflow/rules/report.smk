@@ -3,6 +3,7 @@ rule report:
     input:
         registry=REGISTRY,
         claims="results/claims.csv",
+        montecarlo="results/montecarlo/summary.csv",
         figures=["figures/fig06.png", "figures/fig06_envelope.png", "figures/fig07.png", "figures/fig08.png",
                  "figures/fig09.png", "figures/fig10.png", "figures/fig11.png", "figures/fig12.png",
                  "figures/fig13.png", "figures/fig14.png", "figures/fig15.png", "figures/fig16.png", "figures/fig17.png",

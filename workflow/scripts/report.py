@@ -14,7 +14,7 @@ claims = pd.read_csv(inp.claims, dtype={a: str for a in ALL_AXES} | {"published"
                      keep_default_na=False)
 figures = {Path(f).stem: f for f in inp.figures}
 ctx = build_context(claims, load_registry(inp.registry), validate_config(dict(p.config)), figures,
-                    commit=git_commit(p.basedir))
+                    commit=git_commit(p.basedir), montecarlo=pd.read_csv(inp.montecarlo))
 html = render_report(ctx)
 tmp = Path(out.html).with_name(".index.html.tmp")
 tmp.parent.mkdir(parents=True, exist_ok=True)

@@ -1,0 +1,37 @@
+# Monte Carlo over the box of Eq. 37: scatter into independent chunks, gather a summary.
+MC_CHUNKS = list(range(config["montecarlo"]["chunks"]))
+
+
+rule montecarlo_chunk:
+    """One chunk of seeded plants: closed-loop stability and peaks per controller."""
+    input:
+        registry=REGISTRY,
+        parameters="results/plants/parameters.csv",
+        coefficients="results/modal/coefficients.csv",
+        controller="results/synthesis/controller.csv",
+        code=CHAIN + pkg("montecarlo.py", "stages/montecarlo.py", "stages/mu.py", "stages/timeresp.py",
+                         "timeresp.py"),
+    output:
+        chunk="results/montecarlo/chunk_{chunk}.csv",
+    params:
+        readings=config["readings"],
+        model=config["model"],
+        weights=config["weights"],
+        montecarlo=config["montecarlo"],
+    log:
+        "results/logs/montecarlo_{chunk}.log",
+    script:
+        "../scripts/montecarlo_chunk.py"
+
+
+rule montecarlo_gather:
+    """Fraction stable and the distributions of peak |W_p S| and peak torque."""
+    input:
+        chunks=expand("results/montecarlo/chunk_{chunk}.csv", chunk=MC_CHUNKS),
+        code=pkg("stages/montecarlo.py"),
+    output:
+        summary="results/montecarlo/summary.csv",
+    log:
+        "results/logs/montecarlo_gather.log",
+    script:
+        "../scripts/montecarlo_gather.py"

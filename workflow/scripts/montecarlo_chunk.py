@@ -1,0 +1,17 @@
+"""Thin adapter: rule `montecarlo_chunk`."""
+import pandas as pd
+
+from replication.config import validate_config
+from replication.stages import montecarlo
+from replication.stages.synthesis import state_space_from_table
+from replication.tables import read_table, write_table
+
+p, inp = snakemake.params, snakemake.input  # noqa: F821
+cfg = validate_config({"readings": dict(p.readings), "model": dict(p.model), "weights": dict(p.weights),
+                       "montecarlo": dict(p.montecarlo)})
+ctrl = pd.read_csv(inp.controller, dtype={"value": str})
+ours = state_space_from_table(ctrl) if len(ctrl) else None
+df = montecarlo.compute_chunk(cfg, read_table(inp.parameters), read_table(inp.coefficients), ours,
+                              int(snakemake.wildcards.chunk))  # noqa: F821
+write_table(df, snakemake.output.chunk)  # noqa: F821
+open(snakemake.log[0], "w").write(f"montecarlo chunk {snakemake.wildcards.chunk}: {len(df)} rows\n")  # noqa: F821
