@@ -95,3 +95,12 @@ def test_physical_plant_from_parameters_matches_modal_derivation():
     b = physical_plant(m)
     s = np.array([0.5, 7.0, 90.0])
     np.testing.assert_allclose(freqresp(a, s)[:, 0], freqresp(b, s)[[0, 3], 0], rtol=1e-9)
+
+
+def test_reduced_controller_error_within_balanced_truncation_bound():
+    """||K - K_r||_inf <= 2 (sum of truncated HSVs) for Eq. 44 reduced to every lower order."""
+    from replication.robust import hinfnorm, reduce
+    K = control.minreal(control.ss(K44), verbose=False)
+    for order in range(1, K.nstates):
+        r = reduce(K, order)
+        assert hinfnorm(K - r.sys)[0] <= r.error_bound * (1 + 1e-6) + 1e-12, order

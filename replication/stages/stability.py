@@ -2,6 +2,7 @@
 and plant reading: Fig. 7 (Eq. 40 on the perturbed plant) and the nominal-stability
 list of Sec. 4.3 for K-hat (Eq. 44)."""
 
+import control
 import numpy as np
 import pandas as pd
 
@@ -27,7 +28,7 @@ def compute(config, parameters, coefficients, registry=None):
     Ks = published_controllers(registry)
     Kh = Ks["eq44"]
     rows, pole_rows = [], []
-    pk = np.linalg.eigvals(np.asarray(__import__("control").ss(Kh).A))
+    pk = np.linalg.eigvals(control.ss(Kh).A)
     rows.append(quantity_row("K_hat_stability", stability_class(pk), evidence=_ev(pk)))
     for pr in downstream_plant_readings(config["readings"]):
         G = nominal(parameters, pr)
