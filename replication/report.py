@@ -11,6 +11,7 @@ import subprocess
 from pathlib import Path
 
 import jinja2
+import numpy as np
 import pandas as pd
 import yaml
 
@@ -117,7 +118,20 @@ def figure_claims(key, registry):
     return out
 
 
-def build_context(claims, registry, config, figures, commit="unknown", generated=None, montecarlo=None):
+def html_table(df, float_format="{:.4g}"):
+    """A DataFrame as an escaped HTML table (numbers shortened)."""
+    def fmt(v):
+        if isinstance(v, float):
+            return float_format.format(v)
+        return html.escape(str(v))
+    head = "".join(f"<th>{html.escape(str(c))}</th>" for c in df.columns)
+    body = "".join("<tr>" + "".join(f"<td>{fmt(v)}</td>" for v in row) + "</tr>"
+                   for row in df.itertuples(index=False))
+    return f"<table><tr>{head}</tr>{body}</table>"
+
+
+def build_context(claims, registry, config, figures, commit="unknown", generated=None, montecarlo=None,
+                  tables=None):
     """Everything the template shows.
 
     Parameters
@@ -170,6 +184,7 @@ def build_context(claims, registry, config, figures, commit="unknown", generated
         "figures": [{"key": k, "caption": CAPTIONS.get(k, k), "src": _data_uri(p),
                      "claims": figure_claims(k, registry)} for k, p in figures.items()],
         "montecarlo": [] if montecarlo is None else montecarlo.to_dict("records"),
+        "tables": [(title, text, html_table(df)) for title, text, df in (tables or [])],
         "montecarlo_config": config.get("montecarlo", {}),
         "versions": versions(), "commit": commit,
         "config": yaml.safe_dump(config, sort_keys=False),
@@ -183,3 +198,51 @@ def render_report(context):
                              autoescape=jinja2.select_autoescape(["html", "j2"]),
                              undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True)
     return env.get_template("report.html.j2").render(**context)
+
+
+def _literal(df, config, keep=()):
+    """Rows of a stage table at the literal reading (axes "*" or the first configured option);
+    the axes in ``keep`` are not filtered."""
+    from .readings import axis_values
+    base = axis_values(baseline(config["readings"]))
+    mask = pd.Series(True, index=df.index)
+    for a in ALL_AXES:
+        if a in df.columns and a not in keep:
+            mask &= df[a].astype(str).isin([ANY, base[a]])
+    return df[mask]
+
+
+def stage_tables(t, config):
+    """The tables the report shows beside the claims: (title, explanation, DataFrame)."""
+    out = []
+    h = _literal(t["history"], config)
+    if len(h):
+        out.append(("Our DK-iteration (Sec. 4.3)", "musyn on the paper's interconnection with the printed weights, "
+                    "literal plant reading: one row per iteration (the paper's controller has order 16).",
+                    h[["iteration", "gamma", "peak_mu", "peak_omega", "d_order", "k_order", "seconds"]]))
+    hs = _literal(t["hsv"], config)
+    if len(hs):
+        wide = hs[hs["order"] == hs["order"].min()][["index", "hsv"]].head(12)
+        out.append(("Hankel singular values of our controller", "Balanced truncation (SLICOT AB09AD); the 2nd- "
+                    "and 3rd-order reductions keep the largest two and three.", wide))
+    ug = _literal(t["unit_gain"], config)
+    if len(ug):
+        out.append(("Root loci at unit gain (Figs. 8-9)", "Largest real part of the closed-loop poles of "
+                    "1 + K_ij G*_ij = 0, literal plant reading.", ug[["controller", "pair", "max_real", "class"]]))
+    tr = t["timeresp"]
+    metrics = ["overshoot_nominal", "rise_time_nominal", "settling_time_nominal", "ss_error_nominal",
+               "peak_torque_nominal"]
+    tr = _literal(tr[tr["quantity"].isin(metrics)], config, keep=("loop",))
+    if len(tr):
+        shown = tr.assign(value=tr["value"].where(tr["text"].fillna("") == "", other=np.nan))
+        out.append(("Step-response metrics (Figs. 11, 14; spec of Eq. 39)",
+                    "35 degree step with Eq. 44, nominal plant; inf = unstable closed loop, NaN = undefined under "
+                    "the loop reading. Spec: overshoot <= 10 %, rise time about 1.5 s, zero steady-state error.",
+                    shown[["quantity", "loop", "value"]]))
+    pg = t["pid_gains"]
+    if len(pg):
+        cols = [c for c in ("plant_parameters", "damping", "kp", "ki", "kd", "itae", "peak_torque", "budget",
+                            "stable") if c in pg.columns]
+        out.append(("PID gains (App. C)", "Minimum ITAE under the stated torque budget, per plant reading "
+                    "(the paper gives no gains).", pg[cols]))
+    return out

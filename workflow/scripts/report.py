@@ -7,14 +7,18 @@ import pandas as pd
 from replication.config import validate_config
 from replication.readings import ALL_AXES
 from replication.registry import load_registry
-from replication.report import build_context, git_commit, render_report
+from replication.report import build_context, git_commit, render_report, stage_tables
+from replication.tables import read_table
 
 inp, out, p = snakemake.input, snakemake.output, snakemake.params  # noqa: F821
 claims = pd.read_csv(inp.claims, dtype={a: str for a in ALL_AXES} | {"published": str, "replicated": str},
                      keep_default_na=False)
 figures = {Path(f).stem: f for f in inp.figures}
-ctx = build_context(claims, load_registry(inp.registry), validate_config(dict(p.config)), figures,
-                    commit=git_commit(p.basedir), montecarlo=pd.read_csv(inp.montecarlo))
+config = validate_config(dict(p.config))
+tables = stage_tables({k: read_table(inp[k]) for k in ("history", "hsv", "unit_gain", "timeresp", "pid_gains")},
+                      config)
+ctx = build_context(claims, load_registry(inp.registry), config, figures, commit=git_commit(p.basedir),
+                    montecarlo=pd.read_csv(inp.montecarlo), tables=tables)
 html = render_report(ctx)
 tmp = Path(out.html).with_name(".index.html.tmp")
 tmp.parent.mkdir(parents=True, exist_ok=True)
