@@ -239,6 +239,20 @@ def stage_tables(t, config):
                     "35 degree step with Eq. 44, nominal plant; inf = unstable closed loop, NaN = undefined under "
                     "the loop reading. Spec: overshoot <= 10 %, rise time about 1.5 s, zero steady-state error.",
                     shown[["quantity", "loop", "value"]]))
+    mc = _literal(t["mu_controllers"], config, keep=("loop",))
+    if len(mc):
+        out.append(("mu analysis of every controller (Fig. 10)", "Peaks over frequency of NP = sigma-bar(W_p S), "
+                    "RS and RP (mu upper bounds, first n12 and Delta readings), ||W_m T|| and ||K S||, literal plant "
+                    "reading; inf = the closed loop is not stable.",
+                    mc[["controller", "loop", "closed_loop", "max_real_pole", "np", "rs", "rp", "wmt", "ks"]]))
+    sq = t["synthesis"]
+    sq = _literal(sq, config, keep=("uncertainty_weight",))
+    if len(sq):
+        shown = sq.assign(value=sq["value"].where(sq["text"].fillna("") == "", other=np.nan))
+        out.append(("Our synthesis and its reductions (Sec. 4.3, Fig. 15)", "Full order, peak mu, the relative "
+                    "difference of our 2nd-order reduction from Eq. 40, and how much the ucover weight exceeds "
+                    "Eq. 38; the evidence column says what each rests on.",
+                    shown[["quantity", "uncertainty_weight", "value", "text", "evidence"]]))
     pg = t["pid_gains"]
     if len(pg):
         cols = [c for c in ("plant_parameters", "damping", "kp", "ki", "kd", "itae", "peak_torque", "budget",

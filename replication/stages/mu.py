@@ -79,13 +79,34 @@ def _sig(A):
     return np.linalg.svd(A, compute_uv=False)[:, 0]
 
 
-def compute(config, parameters, coefficients, registry=None):
-    """Tables of the mu stage: ``quantities``, ``curves`` (literal reading) and ``limit``."""
+def controller_peaks(name, K, Gl, Wm, Wp, Wu, config, r, rd):
+    """NP, RS and RP peaks of any controller (rows of the ``controllers`` table)."""
+    pcl = closed_loop_poles(Gl, K)
+    ns = stability_class(pcl)
+    row = {**axis_values(r), "controller": name, "closed_loop": ns, "max_real_pole": float(pcl.real.max())}
+    if ns != "stable":
+        return {**row, "np": np.inf, "rs": np.inf, "rp": np.inf, "wmt": np.inf, "ks": np.inf}
+    omega = mu_grid(config, pcl)
+    d = closed_loop_frequency_data(Gl, K, Wm, Wp, Wu, omega)
+    N = n_matrix(d, rd["n12"][0])
+    blk = DELTA_BLK[rd["delta_structure"][0]]
+    return {**row, "np": float(_sig(d["wp"] * d["S"]).max()),
+            "rs": float(mussv(N[:2, :2], blk, lower=False).upper.max()),
+            "rp": float(mussv(N, blk + [[2, 2]], lower=False).upper.max()),
+            "wmt": float(_sig(d["wm"] * d["T"]).max()), "ks": float(_sig(d["KS"]).max())}
+
+
+def compute(config, parameters, coefficients, registry=None, ours=None):
+    """Tables of the mu stage: ``quantities``, ``curves`` (literal reading), ``limit`` and
+    ``controllers`` (NP, RS, RP of Eq. 40, Eq. 44 and ``ours``, first n12 and Delta readings)."""
     Wm, Wp, Wu = weights(config, registry)
     Kh = published_controllers(registry)["eq44"]
     rd = config["readings"]
     base = baseline(rd)
-    rows, curves = [], []
+    rows, curves, per_controller = [], [], []
+    others = {"eq40": published_controllers(registry)["eq40"], "eq44": Kh}
+    if ours is not None:
+        others["ours"] = ours
     # controller-independent limit of the printed weights
     wl = np.logspace(-3, 4, 2000)
     lim = weight_limit(Wm, Wp, wl)
@@ -102,6 +123,8 @@ def compute(config, parameters, coefficients, registry=None):
         for loop in rd["loop"]:
             r = {**pr, "loop": loop}
             Gl = loop_plant(loop, G, J, phi)
+            for cname, Kc in others.items():
+                per_controller.append(controller_peaks(cname, Kc, Gl, Wm, Wp, Wu, config, r, rd))
             pcl = closed_loop_poles(Gl, Kh)
             ns = stability_class(pcl)
             if ns != "stable":
@@ -156,4 +179,5 @@ def compute(config, parameters, coefficients, registry=None):
                                                     "limit": weight_limit(Wm, Wp, omega)}))
     curves = pd.concat(curves, ignore_index=True) if curves else pd.DataFrame(
         columns=["omega", "np", "rs_upper", "rs_lower", "rp_upper", "rp_lower", "ks", "wmt", "limit"])
-    return {"quantities": quantities_frame(rows), "curves": curves, "limit": limit_table}
+    return {"quantities": quantities_frame(rows), "curves": curves, "limit": limit_table,
+            "controllers": pd.DataFrame(per_controller)}

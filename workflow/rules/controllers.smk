@@ -66,12 +66,14 @@ rule mu:
         registry=REGISTRY,
         parameters="results/plants/parameters.csv",
         coefficients="results/modal/coefficients.csv",
-        code=CHAIN + pkg("stages/mu.py", "robust/__init__.py", "robust/mu.py", "robust/mu_upper.py",
+        controller="results/synthesis/controller.csv",
+        code=CHAIN + pkg("stages/mu.py", "stages/synthesis.py", "robust/__init__.py", "robust/mu.py", "robust/mu_upper.py",
                          "robust/mu_lower.py", "robust/structure.py", "robust/lti.py"),
     output:
         quantities="results/mu/quantities.csv",
         curves="results/mu/curves.csv",
         limit="results/mu/limit.csv",
+        controllers="results/mu/controllers.csv",
     params:
         readings=config["readings"],
         weights=config["weights"],

@@ -15,7 +15,8 @@ claims = pd.read_csv(inp.claims, dtype={a: str for a in ALL_AXES} | {"published"
                      keep_default_na=False)
 figures = {Path(f).stem: f for f in inp.figures}
 config = validate_config(dict(p.config))
-tables = stage_tables({k: read_table(inp[k]) for k in ("history", "hsv", "unit_gain", "timeresp", "pid_gains")},
+tables = stage_tables({k: read_table(inp[k]) for k in ("history", "hsv", "unit_gain", "timeresp", "pid_gains",
+                                                   "mu_controllers", "synthesis")},
                       config)
 ctx = build_context(claims, load_registry(inp.registry), config, figures, commit=git_commit(p.basedir),
                     montecarlo=pd.read_csv(inp.montecarlo), tables=tables)
