@@ -1,12 +1,21 @@
-"""The ``replicate`` command: validate the configuration, then run the
-Snakemake workflow (all cores by default), passing Snakemake options through.
+"""The ``replicate`` command.
 
     replicate [run] [--configfile FILE] [--config KEY=VALUE ...] [SNAKEMAKE OPTIONS]
+        Validate the configuration, then run the Snakemake workflow (all cores by
+        default). ``--config`` takes dotted keys (``model.payload_mass=0.3``); any
+        other option (``-n``, ``--forcerun RULE``, ``--cores N`` ...) goes to
+        Snakemake unchanged.
+    replicate diff [A] [B] [--baseline | --update-baseline] [--format text|md|json] [--changed]
+        Compare claims: A defaults to the paper, B to ./results. A and B may be a
+        results directory, a claims.csv, a JSON baseline or a git revision (built in
+        a temporary worktree). --baseline compares ./results with
+        tests/baseline/claims.json; --update-baseline rewrites it. Exit 1 when a
+        claim got worse.
+    replicate report [--open]
+        Print (or open) the path of report/index.html.
 
-``--config`` takes dotted keys (``model.payload_mass=0.3``). Any other option
-(``-n``, ``--forcerun RULE``, ``--cores N`` ...) goes to Snakemake unchanged.
-Bad configuration exits with status 2 and one line naming the key, before
-anything is written.
+Bad input exits with status 2 and one line naming the problem, before anything
+is written.
 """
 
 import os
@@ -62,11 +71,84 @@ def _split_args(argv):
     return configfile, overrides, rest
 
 
+BASELINE = Path("tests") / "baseline" / "claims.json"
+
+
+def _side(spec, workdir):
+    """Resolve a diff side: "paper", a path, or a git revision (built in a temporary worktree)."""
+    from .diff import paper_side, read_claims
+    if spec == "paper":
+        return paper_side()
+    if Path(spec).exists():
+        return read_claims(spec)
+    rev = subprocess.run(["git", "-C", str(workdir), "rev-parse", "--verify", "--quiet", f"{spec}^{{commit}}"],
+                         capture_output=True, text=True)
+    if rev.returncode != 0:
+        raise FileNotFoundError(f"diff: {spec!r} is neither a path nor a git revision")
+    tmp = tempfile.mkdtemp(prefix="replicate-rev-")
+    subprocess.run(["git", "-C", str(workdir), "worktree", "add", "--detach", tmp, rev.stdout.strip()],
+                   check=True, capture_output=True)
+    try:
+        subprocess.run([sys.executable, "-m", "replication.cli", "--cores", "all"], cwd=tmp, check=True,
+                       env={**os.environ, "PYTHONPATH": tmp})
+        return read_claims(Path(tmp) / "results")
+    finally:
+        subprocess.run(["git", "-C", str(workdir), "worktree", "remove", "--force", tmp], capture_output=True)
+
+
+def diff_main(args, workdir):
+    """``replicate diff``; returns the exit status."""
+    import argparse
+
+    from .diff import diff_claims, read_claims, render, write_baseline
+    ap = argparse.ArgumentParser(prog="replicate diff", add_help=True)
+    ap.add_argument("sides", nargs="*")
+    ap.add_argument("--baseline", action="store_true")
+    ap.add_argument("--update-baseline", action="store_true")
+    ap.add_argument("--format", default="text")
+    ap.add_argument("--changed", action="store_true", help="only rows that changed")
+    ns = ap.parse_args(args)
+    if ns.format not in ("text", "md", "json"):
+        raise ConfigError(f"--format: expected text, md or json, got {ns.format!r}")
+    if len(ns.sides) > 2:
+        raise ConfigError(f"diff: expected at most two sides (A B), got {len(ns.sides)}")
+    current = workdir / "results"
+    if ns.update_baseline:
+        write_baseline(read_claims(current), workdir / BASELINE)
+        print(f"wrote {workdir / BASELINE}")
+        return 0
+    if ns.baseline:
+        a, b = read_claims(workdir / BASELINE), read_claims(current)
+    else:
+        sides = (["paper"] + ns.sides) if len(ns.sides) < 2 else ns.sides
+        a = _side(sides[0], workdir)
+        b = _side(sides[1], workdir) if len(sides) > 1 else read_claims(current)
+    result = diff_claims(a, b)
+    sys.stdout.write(render(result, ns.format, only_changed=ns.changed))
+    return result.exit_code
+
+
 def main(argv=None):
     """Entry point of ``replicate``; returns the process exit status."""
     argv = sys.argv[1:] if argv is None else argv
     if argv and argv[0] in ("-h", "--help", "help"):
         print(USAGE.strip())
+        return 0
+    if argv and argv[0] == "diff":
+        try:
+            return diff_main(argv[1:], Path(os.getcwd()))
+        except (ConfigError, FileNotFoundError, ValueError) as exc:
+            print(f"replicate: {exc}", file=sys.stderr)
+            return 2
+    if argv and argv[0] == "report":
+        report = Path(os.getcwd()) / "report" / "index.html"
+        if not report.is_file():
+            print(f"replicate: no report at {report}; run `replicate` first", file=sys.stderr)
+            return 2
+        if "--open" in argv[1:]:
+            import webbrowser
+            webbrowser.open(report.as_uri())
+        print(report)
         return 0
     try:
         workdir = Path(os.getcwd())
