@@ -2,6 +2,7 @@
 readings and provenance, rendered with jinja2 from the claims table."""
 
 import base64
+import hashlib
 import re
 import datetime as _dt
 import html
@@ -130,8 +131,33 @@ def html_table(df, float_format="{:.4g}"):
     return f"<table><tr>{head}</tr>{body}</table>"
 
 
+def verdict(counts):
+    """Verdict of the literal reading from its status counts.
+
+    ``full`` when no claim is discrepant, contradicted or pending; ``not reproduced``
+    when discrepant + contradicted claims are at least as many as reproduced + close
+    ones; ``partial`` otherwise. Not-determinable claims count for neither side.
+    """
+    bad = counts["discrepant"] + counts["contradicted"]
+    good = counts["reproduced"] + counts["close"]
+    if bad == 0 and counts["pending"] == 0:
+        return "full"
+    return "not reproduced" if bad >= good else "partial"
+
+
+def rule_times(benchmark_dir):
+    """Wall time [s] per rule from Snakemake's ``benchmark:`` files (``*.tsv``)."""
+    out = {}
+    for f in sorted(Path(benchmark_dir).glob("*.tsv")):
+        try:
+            out[f.stem] = float(pd.read_csv(f, sep="\t")["s"].iloc[-1])
+        except (KeyError, IndexError, ValueError):
+            continue
+    return out
+
+
 def build_context(claims, registry, config, figures, commit="unknown", generated=None, montecarlo=None,
-                  tables=None):
+                  tables=None, timings=None):
     """Everything the template shows.
 
     Parameters
@@ -159,6 +185,7 @@ def build_context(claims, registry, config, figures, commit="unknown", generated
             "published": lit["published"] if e.published is not None else "not given",
             "replicated": lit["replicated"], "status": lit["status"], "reason": lit["reason"],
             "evidence": lit["evidence"], "note": lit["note"], "stage": e.stage,
+            "table": f"results/{e.stage}/quantities.csv", "source_quantity": e.replicated.get("quantity", ""),
             "across": [(s, int(across[s])) for s in STATUSES if s in across],
             "n_readings": len(rows),
             "rows": rows.to_dict("records"),
@@ -177,6 +204,9 @@ def build_context(claims, registry, config, figures, commit="unknown", generated
         "paper": ("Design and Development of a μ-Synthesis Controller for a Flexible Robotic "
                   "Manipulator, Modelled as a Rotating Euler-Bernoulli Beam"),
         "literal_counts": status_counts(literal),
+        "verdict": verdict(status_counts(literal)),
+        "config_hash": hashlib.sha256(yaml.safe_dump(config, sort_keys=True).encode()).hexdigest()[:16],
+        "timings": timings or {},
         "all_counts": status_counts(claims),
         "n_claims": len(summary), "n_rows": len(claims), "statuses": STATUSES,
         "summary": summary, "inputs": inputs, "readings": readings,

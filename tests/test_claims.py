@@ -83,3 +83,12 @@ def test_montecarlo_chunks_partition_the_draws():
         assert np.allclose(a.beta, b.beta) and np.allclose(a.omega, b.omega)
     for _, p in whole:
         assert np.all(np.abs(p.beta / nom.beta - 1) <= 0.25)
+
+
+def test_verdict_rule():
+    from replication.report import verdict
+    base = {"reproduced": 5, "close": 1, "discrepant": 0, "contradicted": 0, "not-determinable": 3, "pending": 0}
+    assert verdict(base) == "full"
+    assert verdict({**base, "contradicted": 2}) == "partial"
+    assert verdict({**base, "contradicted": 4, "discrepant": 2}) == "not reproduced"
+    assert verdict({**base, "pending": 1}) == "partial"

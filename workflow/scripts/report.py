@@ -7,7 +7,7 @@ import pandas as pd
 from replication.config import validate_config
 from replication.readings import ALL_AXES
 from replication.registry import load_registry
-from replication.report import build_context, git_commit, render_report, stage_tables
+from replication.report import build_context, git_commit, render_report, rule_times, stage_tables
 from replication.tables import read_table
 
 inp, out, p = snakemake.input, snakemake.output, snakemake.params  # noqa: F821
@@ -19,7 +19,8 @@ tables = stage_tables({k: read_table(inp[k]) for k in ("history", "hsv", "unit_g
                                                    "mu_controllers", "synthesis")},
                       config)
 ctx = build_context(claims, load_registry(inp.registry), config, figures, commit=git_commit(p.basedir),
-                    montecarlo=pd.read_csv(inp.montecarlo), tables=tables)
+                    montecarlo=pd.read_csv(inp.montecarlo), tables=tables,
+                    timings=rule_times(Path(inp.claims).parent / "benchmarks"))
 html = render_report(ctx)
 tmp = Path(out.html).with_name(".index.html.tmp")
 tmp.parent.mkdir(parents=True, exist_ok=True)
