@@ -1,3 +1,8 @@
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
 import pytest
 
 from replication.registry import load_registry
@@ -14,3 +19,24 @@ def registry():
 @pytest.fixture
 def paper_beam():
     return dict(PAPER)
+
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def replicate(cwd, *args):
+    """Run the ``replicate`` command line in ``cwd``."""
+    return subprocess.run([sys.executable, "-m", "replication.cli", *args], cwd=cwd,
+                          capture_output=True, text=True, timeout=1200)
+
+
+@pytest.fixture(scope="session")
+def fast_run(tmp_path_factory):
+    """The fast configuration run once in a fresh directory: (path, dry run, real run)."""
+    tmp = tmp_path_factory.mktemp("fast_run")
+    cfg = tmp / "fast.yaml"
+    shutil.copy(REPO / "config" / "fast.yaml", cfg)
+    dry = replicate(tmp, "--configfile", str(cfg), "-n", "--cores", "2")
+    existed = (tmp / "results").exists()
+    run = replicate(tmp, "--configfile", str(cfg), "--cores", "2")
+    return tmp, cfg, dry, existed, run

@@ -59,15 +59,13 @@ def test_help():
 
 
 @pytest.mark.slow
-def test_workflow_end_to_end(tmp_path):
-    cfg = tmp_path / "fast.yaml"
-    shutil.copy(FAST, cfg)
-    dry = replicate(tmp_path, "--configfile", str(cfg), "-n", "--cores", "2")
+def test_workflow_end_to_end(fast_run):
+    tmp_path, cfg, dry, results_after_dry_run, run = fast_run
     assert dry.returncode == 0, dry.stderr[-2000:]
     text = dry.stdout + dry.stderr
     for rule in ("modal", "plants", "uncertainty", "claims", "report"):
         assert f"rule {rule}:" in text
-    assert not (tmp_path / "results").exists()
+    assert not results_after_dry_run
     # Each rule lists the package modules it uses, and not those of other stages.
     inputs = _rule_inputs(text)
     assert "replication/modal.py" in inputs["modal"] and "replication/uncertainty.py" not in inputs["modal"]
@@ -75,7 +73,6 @@ def test_workflow_end_to_end(tmp_path):
     assert "replication/compare.py" in inputs["claims"]
     assert "replication/templates/report.html.j2" in inputs["report"]
 
-    run = replicate(tmp_path, "--configfile", str(cfg), "--cores", "2")
     assert run.returncode == 0, run.stderr[-3000:]
     assert "Report:" in run.stdout
     html = (tmp_path / "report" / "index.html").read_text()

@@ -13,7 +13,7 @@ import pandas as pd
 
 from ..interconnection import generalized_plant
 from ..plant import corner_plants, freqresp, plant_ss, poles
-from ..readings import axis_values, baseline, downstream_plant_readings
+from ..readings import axis_values, baseline, downstream_plant_readings, label
 from ..robust import freqresp as ss_freqresp
 from ..compare import UNDEFINED
 from ..robust import HinfError, hinfnorm, musyn, reduce, ucover
@@ -98,8 +98,9 @@ def compute(config, parameters, registry=None):
                 rows.append(quantity_row("ucover_over_eq38_max", float(ratio.max()), r, evidence=wev))
             P = generalized_plant(plant_ss(G), Wm, Wp)
             omega = dk_grid(G, sy["n_points"])
+            print(f"musyn: {label(r)}", flush=True)
             try:
-                res = musyn(P, 2, 2, [[2, 2], [2, 2]], omega, max_iter=sy["max_iter"], verbose=False)
+                res = musyn(P, 2, 2, [[2, 2], [2, 2]], omega, max_iter=sy["max_iter"], verbose=True)
             except (HinfError, RuntimeError) as exc:
                 ev = f"{wev}; no controller: {exc}"
                 for q in ("k_order", "synthesis_peak_mu", "reduction_accurate", "reduced_vs_eq40"):
