@@ -15,7 +15,7 @@ import numpy as np
 import pandas as pd
 
 from .fitmag import fit_magnitude
-from .hinf import hinfsyn
+from .hinf import HinfError, hinfsyn
 from .lti import freqresp, lft_lower, ssdata
 from .mu import mussv
 from .structure import BlockStructure
@@ -44,6 +44,8 @@ class MusynResult:
         The D-scales used for the best controller (one per block, last = 1).
     omega : numpy.ndarray
     best_iteration : int
+    stopped : str
+        Why the loop ended early (a failed K-step on a D-scaled plant), or "".
     """
 
     K: control.StateSpace
@@ -54,6 +56,7 @@ class MusynResult:
     dscales: tuple
     omega: np.ndarray
     best_iteration: int
+    stopped: str = ""
 
 
 def _diag(systems):
@@ -128,7 +131,7 @@ def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, 
                          f"outputs z and {nw} inputs w")
     one = control.tf([1.0], [1.0])
     dscales = [one] * len(structure.blocks)
-    rows, best, t_fit = [], None, 0.0
+    rows, best, t_fit, stopped = [], None, 0.0, ""
     hinf_opts = {"rtol": 1e-4, "margin": 5e-4, **(hinf_options or {})}
     if verbose:
         print(f"{'Iter':>4} {'K-step gamma':>13} {'Peak mu':>10} {'at rad/s':>10} {'D order':>8} "
@@ -136,7 +139,16 @@ def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, 
     for it in range(1, max_iter + 1):
         t0 = time.perf_counter()
         PD = _scaled_plant(P, dscales, structure, nmeas, ncon)
-        hinf = hinfsyn(PD, nmeas, ncon, **hinf_opts)
+        try:
+            hinf = hinfsyn(PD, nmeas, ncon, **hinf_opts)
+        except (HinfError, RuntimeError) as exc:
+            if best is None:
+                raise
+            # a K-step on the D-scaled plant failed: keep the best iterate so far
+            stopped = f"iteration {it}: K-step failed ({exc})"
+            if verbose:
+                print(f"{it:>4d}  stopped, {stopped}", flush=True)
+            break
         K = hinf.K
         CL = lft_lower(P, K, nmeas, ncon)
         mu = mussv(freqresp(CL, omega), blk, lower=False)
@@ -176,4 +188,4 @@ def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, 
     peak, K, CL, mu, ds, it_best = best
     history = pd.DataFrame(rows, columns=list(HISTORY_COLUMNS))
     return MusynResult(K=K, CL=CL, peak_mu=peak, mu=mu, history=history, dscales=ds, omega=omega,
-                       best_iteration=it_best)
+                       best_iteration=it_best, stopped=stopped)

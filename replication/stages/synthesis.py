@@ -112,7 +112,8 @@ def compute(config, parameters, registry=None):
             k_mu = int(np.argmax(res.mu.upper))
             ev = (f"{wev}; best of {len(res.history)} DK iterations (iteration {res.best_iteration}): peak mu "
                   f"{res.peak_mu:.4g} at {omega[k_mu]:.3g} rad/s; the printed weights force mu >= "
-                  f"|W_p||W_m|/(|W_p|+|W_m|) at low frequency for any controller")
+                  f"|W_p||W_m|/(|W_p|+|W_m|) at low frequency for any controller"
+                  + (f"; stopped at {res.stopped}" if res.stopped else ""))
             rows.append(quantity_row("k_order", K.nstates, r, evidence=ev))
             rows.append(quantity_row("synthesis_peak_mu", res.peak_mu, r, evidence=ev))
             errs = {}
