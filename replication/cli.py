@@ -13,6 +13,10 @@
         claim got worse.
     replicate report [--open]
         Print (or open) the path of report/index.html.
+    replicate figures [--baseline DIR] [--update-baseline]
+        Compare figures/ with a baseline (default tests/baseline/figures/fast, the
+        figures of `replicate --configfile config/fast.yaml`): hash library, then RMS;
+        --update-baseline copies figures/ there and records their hashes.
 
 Bad input exits with status 2 and one line naming the problem, before anything
 is written.
@@ -140,6 +144,27 @@ def main(argv=None):
         except (ConfigError, FileNotFoundError, ValueError) as exc:
             print(f"replicate: {exc}", file=sys.stderr)
             return 2
+    if argv and argv[0] == "figures":
+        from .figure_baseline import check_figures, update_baseline
+        wd = Path(os.getcwd())
+        base = wd / "tests" / "baseline" / "figures" / "fast"
+        if "--baseline" in argv[1:]:
+            i = argv.index("--baseline")
+            if i + 1 >= len(argv):
+                print("replicate: --baseline: expected a directory", file=sys.stderr)
+                return 2
+            base = Path(argv[i + 1])
+        if not any((wd / "figures").glob("*.png")):
+            print(f"replicate: no figures in {wd / 'figures'}; run `replicate` first", file=sys.stderr)
+            return 2
+        if "--update-baseline" in argv[1:]:
+            entry = update_baseline(wd / "figures", base)
+            print(f"wrote {len(entry)} figures and their hashes to {base}")
+            return 0
+        checks = check_figures(wd / "figures", base, wd / "artifacts" / "figure-diffs")
+        for c in checks:
+            print(f"{c.name:24s} {c.outcome:10s} {c.detail}")
+        return 0 if all(c.ok for c in checks) else 1
     if argv and argv[0] == "report":
         report = Path(os.getcwd()) / "report" / "index.html"
         if not report.is_file():
