@@ -78,7 +78,12 @@ def _as_bool(value):
 
 
 def _fmt(value, decimals):
-    return f"{value:.{decimals + 2}f}" if math.isfinite(value) else str(value)
+    """The printed decimals plus two, or three significant digits when that would show 0."""
+    if not math.isfinite(value):
+        return str(value)
+    if value != 0 and abs(value) < 10.0 ** (-(decimals + 2)):
+        return f"{value:.3g}"
+    return f"{value:.{decimals + 2}f}"
 
 
 def compare(published, replicated, rule, rel_tol=DEFAULT_REL_TOL, available=True, stage=None):

@@ -52,6 +52,10 @@ CAPTIONS = {
 }
 
 
+#: Figures this project adds; they have no caption in the paper.
+SUPPLEMENTARY = {"fig06_envelope"}
+
+
 def versions():
     """Installed versions of the packages the replication depends on."""
     out = {"python": platform.python_version()}
@@ -212,6 +216,7 @@ def build_context(claims, registry, config, figures, commit="unknown", generated
         "summary": summary, "inputs": inputs, "readings": readings,
         "rel_tol": config["comparison"]["rel_tol"],
         "figures": [{"key": k, "caption": CAPTIONS.get(k, k), "src": _data_uri(p),
+                     "supplementary": k in SUPPLEMENTARY,
                      "claims": figure_claims(k, registry)} for k, p in figures.items()],
         "montecarlo": [] if montecarlo is None else montecarlo.to_dict("records"),
         "tables": [(title, text, html_table(df)) for title, text, df in (tables or [])],

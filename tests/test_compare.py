@@ -81,3 +81,8 @@ def test_undefined_under_a_reading_is_not_determinable():
     from replication.compare import UNDEFINED
     for rule, pub in (("digits", "1.5"), ("holds", "holds"), ("at_most", "10")):
         assert compare(pub, UNDEFINED, rule).status == "not-determinable"
+
+
+def test_tiny_values_keep_significant_digits():
+    c = compare("5", 2.6e-4, "digits")
+    assert c.status == "discrepant" and c.replicated == "0.00026"
