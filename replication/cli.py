@@ -2,7 +2,7 @@
 
     replicate [run] [--configfile FILE] [--config KEY=VALUE ...] [SNAKEMAKE OPTIONS]
         Validate the configuration, then run the Snakemake workflow (all cores by
-        default). ``--config`` takes dotted keys (``model.payload_mass=0.3``); any
+        default; an interrupted run resumes: jobs Snakemake marked incomplete rerun). ``--config`` takes dotted keys (``model.payload_mass=0.3``); any
         other option (``-n``, ``--forcerun RULE``, ``--cores N`` ...) goes to
         Snakemake unchanged.
     replicate diff [A] [B] [--baseline | --update-baseline] [--format text|md|json] [--changed]
@@ -189,6 +189,10 @@ def main(argv=None):
     if not any(a in ("--cores", "-c", "-j", "--jobs") or a.startswith(("--cores=", "--jobs="))
                for a in rest):
         rest = ["--cores", "all"] + rest
+    # An interrupted run leaves Snakemake's incomplete markers; tables are written
+    # atomically, so rerunning those jobs is always safe: resume without asking.
+    if "--rerun-incomplete" not in rest and "--ri" not in rest:
+        rest = ["--rerun-incomplete"] + rest
     with tempfile.TemporaryDirectory(prefix="replicate-") as tmp:
         cfg_path = Path(tmp) / "config.yaml"
         cfg_path.write_text(yaml.safe_dump(config, sort_keys=False))
