@@ -1,7 +1,10 @@
 """Benchmarks of replication.robust, side by side with their peers in one run.
 
-    python benchmarks/run.py [mu] [musyn] [--repeat N] [--out benchmarks/RESULTS.md]
+    python benchmarks/run.py [workflow] [mu] [musyn] [--repeat N] [--out benchmarks/RESULTS.md]
 
+workflow  cold full replication (wall time, peak memory), a no-op rerun (goal: nothing
+       reruns, < 3 s) and an incremental run after changing weights.W_u (goal: only its
+       dependents rerun); goal for the cold run: < 2 minutes on 2 cores.
 mu     mussv over 2,000 frequencies of a smooth 6x6 closed loop with two full 3x3
        blocks, against slycot.ab13md called point by point (goal: >= 5x faster,
        same upper bound to 1e-3).
@@ -174,6 +177,42 @@ def bench_musyn(repeat):
             "speedup_same_iterations": t_dk / t_5, "speedup_default": t_dk / t_def}
 
 
+#: Rules that depend on weights.W_u (the incremental run changes it) and rules that must not rerun.
+W_U_DEPENDENTS = {"uncertainty", "mu", "synthesis", "montecarlo_chunk", "montecarlo_gather", "claims", "report",
+                  "figure_fig06", "figure_fig10_13", "figure_fig15", "all"}
+W_U_INDEPENDENT = {"modal", "plants", "controllers", "stability", "rootlocus", "timeresp", "pid"}
+
+
+def bench_workflow(cores=2):
+    """Cold full replication, a no-op rerun, and an incremental run after changing W_u."""
+    import re
+    import resource
+    import shutil
+    import tempfile
+    repo = HERE.parent
+    with tempfile.TemporaryDirectory(prefix="bench-wf-") as tmp:
+        shutil.copytree(repo / "config", Path(tmp) / "config")
+        cmd = [sys.executable, "-m", "replication.cli", "--cores", str(cores)]
+
+        def run(*extra):
+            t = time.perf_counter()
+            p = subprocess.run(cmd + list(extra), cwd=tmp, capture_output=True, text=True)
+            if p.returncode != 0:
+                raise RuntimeError(p.stderr[-2000:])
+            rules = set(re.findall(r"^(?:local)?rule (\w+):", p.stdout + p.stderr, flags=re.M))
+            return time.perf_counter() - t, rules, p.stdout + p.stderr
+
+        t_cold, rules_cold, _ = run()
+        peak_kib = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+        t_noop, rules_noop, out_noop = run()
+        t_inc, rules_inc, _ = run("--config", "weights.W_u=2.0")
+    return {"cores": cores, "cold_s": t_cold, "cold_rules": len(rules_cold), "peak_rss_mib": peak_kib / 1024,
+            "noop_s": t_noop, "noop_rules": sorted(rules_noop),
+            "noop_nothing_to_do": "Nothing to be done" in out_noop,
+            "incremental_s": t_inc, "incremental_rules": sorted(rules_inc),
+            "incremental_only_dependents": rules_inc <= W_U_DEPENDENTS and not (rules_inc & W_U_INDEPENDENT)}
+
+
 def render(results):
     m = results["machine"]
     lines = ["# Benchmark results", "",
@@ -182,6 +221,18 @@ def render(results):
              f"- CPU: {m['cpu']} ({m['cores']} cores), memory {m['memory']}",
              f"- {m['platform']}, Python {m['python']}, OPENBLAS_CORETYPE={m['OPENBLAS_CORETYPE']}",
              "- " + ", ".join(f"{k} {v}" for k, v in m["versions"].items()), ""]
+    if "workflow" in results:
+        r = results["workflow"]
+        lines += ["## Workflow: cold, no-op and incremental runs", "",
+                  f"`replicate --cores {r['cores']}` in a fresh directory with `config/config.yaml`.", "",
+                  "| run | seconds | rules run | goal |", "| --- | ---: | --- | --- |",
+                  f"| cold full replication | {r['cold_s']:.1f} | {r['cold_rules']} rules | < 120 s |",
+                  f"| no-op rerun | {r['noop_s']:.2f} | {', '.join(r['noop_rules']) or 'none'} "
+                  f"({'Nothing to be done' if r['noop_nothing_to_do'] else 'something reran'}) | nothing reruns, < 3 s |",
+                  f"| incremental, `--config weights.W_u=2.0` | {r['incremental_s']:.1f} | "
+                  f"{', '.join(r['incremental_rules'])} | only the dependents of W_u: "
+                  f"{'yes' if r['incremental_only_dependents'] else 'NO'} |", "",
+                  f"Peak resident memory of the largest process: {r['peak_rss_mib']:.0f} MiB.", ""]
     if "mu" in results:
         r = results["mu"]
         lines += ["## mu sweep: mussv vs slycot.ab13md point by point", "",
@@ -226,11 +277,14 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--out", default=str(HERE / "RESULTS.md"))
     args = ap.parse_args(argv)
-    which = args.which or ["mu", "musyn"]
-    unknown = set(which) - {"mu", "musyn"}
+    which = args.which or ["workflow", "mu", "musyn"]
+    unknown = set(which) - {"mu", "musyn", "workflow"}
     if unknown:
-        ap.error(f"which: expected mu or musyn, got {', '.join(sorted(unknown))}")
+        ap.error(f"which: expected mu, musyn or workflow, got {', '.join(sorted(unknown))}")
     results = {"machine": machine()}
+    if "workflow" in which:
+        results["workflow"] = bench_workflow()
+        print(json.dumps(results["workflow"], indent=1))
     if "mu" in which:
         results["mu"] = bench_mu(args.repeat)
         print(json.dumps(results["mu"], indent=1))
