@@ -11,6 +11,8 @@ import os
 import tempfile
 from pathlib import Path
 
+import control
+import numpy as np
 import pandas as pd
 
 from .readings import ALL_AXES, ANY, _fmt
@@ -91,3 +93,28 @@ def write_table(df, path):
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+def state_space_table(sys):
+    """A state-space system as a long table (matrix, row, col, value), exact to 17 digits."""
+    rows = []
+    for name in "ABCD":
+        M = np.atleast_2d(np.asarray(getattr(sys, name), dtype=float))
+        for (i, j), v in np.ndenumerate(M):
+            rows.append({"matrix": name, "row": i, "col": j, "value": repr(float(v))})
+    shape = {"A": (sys.nstates, sys.nstates), "B": (sys.nstates, sys.ninputs), "C": (sys.noutputs, sys.nstates),
+             "D": (sys.noutputs, sys.ninputs)}
+    rows += [{"matrix": f"shape_{k}", "row": v[0], "col": v[1], "value": "0"} for k, v in shape.items()]
+    return pd.DataFrame(rows)
+
+
+def state_space_from_table(df):
+    """Inverse of :func:`state_space_table`."""
+    mats = {}
+    for k in "ABCD":
+        sh = df[df["matrix"] == f"shape_{k}"].iloc[0]
+        M = np.zeros((int(sh["row"]), int(sh["col"])))
+        for _, r in df[df["matrix"] == k].iterrows():
+            M[int(r["row"]), int(r["col"])] = float(r["value"])
+        mats[k] = M
+    return control.ss(mats["A"], mats["B"], mats["C"], mats["D"])

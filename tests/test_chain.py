@@ -104,3 +104,11 @@ def test_reduced_controller_error_within_balanced_truncation_bound():
     for order in range(1, K.nstates):
         r = reduce(K, order)
         assert hinfnorm(K - r.sys)[0] <= r.error_bound * (1 + 1e-6) + 1e-12, order
+
+
+def test_state_space_table_round_trip():
+    from replication.tables import state_space_from_table, state_space_table
+    K = control.ss(K44)
+    back = state_space_from_table(state_space_table(K))
+    np.testing.assert_array_equal(back.A, K.A)
+    np.testing.assert_array_equal(back.D, K.D)

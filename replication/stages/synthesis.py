@@ -17,7 +17,7 @@ from ..readings import axis_values, baseline, downstream_plant_readings, label
 from ..robust import freqresp as ss_freqresp
 from ..compare import UNDEFINED
 from ..robust import HinfError, hinfnorm, musyn, reduce, ucover
-from ..tables import quantities_frame, quantity_row
+from ..tables import quantities_frame, quantity_row, state_space_table
 from ..uncertainty import frequency_grid
 from . import paper
 from .chain import nominal, published_controllers, weights
@@ -40,31 +40,6 @@ def fitted_weight(G, box, order=2):
     omega = frequency_grid([G] + corners, 1e-2, 1e4, 300, 6)
     r = ucover([plant_ss(c) for c in corners], plant_ss(G), order, omega=omega)
     return r
-
-
-def state_space_table(sys):
-    """A state-space system as a long table (matrix, row, col, value), exact to 17 digits."""
-    rows = []
-    for name in "ABCD":
-        M = np.atleast_2d(np.asarray(getattr(sys, name), dtype=float))
-        for (i, j), v in np.ndenumerate(M):
-            rows.append({"matrix": name, "row": i, "col": j, "value": repr(float(v))})
-    shape = {"A": (sys.nstates, sys.nstates), "B": (sys.nstates, sys.ninputs), "C": (sys.noutputs, sys.nstates),
-             "D": (sys.noutputs, sys.ninputs)}
-    rows += [{"matrix": f"shape_{k}", "row": v[0], "col": v[1], "value": "0"} for k, v in shape.items()]
-    return pd.DataFrame(rows)
-
-
-def state_space_from_table(df):
-    """Inverse of :func:`state_space_table`."""
-    mats = {}
-    for k in "ABCD":
-        sh = df[df["matrix"] == f"shape_{k}"].iloc[0]
-        M = np.zeros((int(sh["row"]), int(sh["col"])))
-        for _, r in df[df["matrix"] == k].iterrows():
-            M[int(r["row"]), int(r["col"])] = float(r["value"])
-        mats[k] = M
-    return control.ss(mats["A"], mats["B"], mats["C"], mats["D"])
 
 
 def relative_hinf_error(K, Kr):

@@ -67,7 +67,7 @@ rule mu:
         parameters="results/plants/parameters.csv",
         coefficients="results/modal/coefficients.csv",
         controller="results/synthesis/controller.csv",
-        code=CHAIN + pkg("stages/mu.py", "stages/synthesis.py", "robust/__init__.py", "robust/mu.py", "robust/mu_upper.py",
+        code=CHAIN + pkg("stages/mu.py", "robust/__init__.py", "robust/mu.py", "robust/mu_upper.py",
                          "robust/mu_lower.py", "robust/structure.py", "robust/lti.py"),
     output:
         quantities="results/mu/quantities.csv",

@@ -3,8 +3,7 @@ import pandas as pd
 
 from replication.config import validate_config
 from replication.stages import montecarlo
-from replication.stages.synthesis import state_space_from_table
-from replication.tables import read_table, write_table
+from replication.tables import read_table, state_space_from_table, write_table
 
 p, inp = snakemake.params, snakemake.input  # noqa: F821
 cfg = validate_config({"readings": dict(p.readings), "model": dict(p.model), "weights": dict(p.weights),

@@ -2,9 +2,8 @@
 import pandas as pd
 
 from replication.config import validate_config
-from replication.stages.synthesis import state_space_from_table
 from replication.stages import mu
-from replication.tables import read_table, write_tables
+from replication.tables import read_table, state_space_from_table, write_tables
 
 p, inp = snakemake.params, snakemake.input  # noqa: F821
 cfg = validate_config({"readings": dict(p.readings), "weights": dict(p.weights), "mu_grid": dict(p.mu_grid)})
