@@ -10,7 +10,7 @@ import math
 import pandas as pd
 
 from .compare import DEFAULT_REL_TOL, UNDEFINED, compare
-from .readings import ALL_AXES, ANY, axis_values, label
+from .readings import ALL_AXES, ANY, label, literal_mask
 
 CLAIM_COLUMNS = ("id", "location", "quantity", "reading", "published", "replicated", "unit",
                  "status", "rule", "kind", "stage", "abs_error", "rel_error", "reason",
@@ -95,11 +95,7 @@ def literal_rows(claims, baseline_reading):
 
     A row matches when each of its axes is ``"*"`` or the baseline option.
     """
-    base = axis_values(baseline_reading)
-    mask = pd.Series(True, index=claims.index)
-    for a in ALL_AXES:
-        mask &= claims[a].astype(str).isin([ANY, base[a]])
-    return claims[mask].drop_duplicates("id")
+    return claims[literal_mask(claims, baseline_reading)].drop_duplicates("id")
 
 
 def status_counts(claims):

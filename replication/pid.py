@@ -55,9 +55,9 @@ def pid_loop(P_theta, kp, ki, kd):
     Ce, Cy = control.ss(C_e), control.ss(C_y)
     ny = P.noutputs
     # states: plant, Ce, Cy; inputs: theta_d; outputs: plant outputs + tau
-    A_p, B_p, C_p, D_p = P.A, P.B, P.C, P.D
+    A_p, B_p, C_p = P.A, P.B, P.C
     c_th = C_p[0:1]
-    n_p, n_e, n_y = A_p.shape[0], Ce.nstates, Cy.nstates
+    n_e, n_y = Ce.nstates, Cy.nstates
     # tau = Ce(theta_d - theta) - Cy(theta); theta = c_th x_p (strictly proper plant)
     A = np.block([
         [A_p - B_p @ (Ce.D + Cy.D) @ c_th, B_p @ Ce.C, -B_p @ Cy.C],

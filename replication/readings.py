@@ -165,6 +165,23 @@ def baseline(readings):
     return {a: readings[a][0] for a in ALL_AXES}
 
 
+def is_literal(reading, readings):
+    """Whether ``reading`` is the literal one: each of its axes ``"*"`` or the first configured option."""
+    base = axis_values(baseline(readings))
+    return all(v in (ANY, base[a]) for a, v in axis_values(reading).items())
+
+
+def literal_mask(df, base_reading, keep=()):
+    """Rows of a table whose axis columns are ``"*"`` or the literal option (axes in ``keep`` unfiltered)."""
+    base = axis_values(base_reading)
+    mask = None
+    for a in ALL_AXES:
+        if a in df.columns and a not in keep:
+            m = df[a].astype(str).isin([ANY, base[a]])
+            mask = m if mask is None else mask & m
+    return mask if mask is not None else df.index == df.index
+
+
 def label(reading):
     """Human-readable label, e.g. ``"lambdas=exact, damping=0.02"``; ``"—"`` if none apply."""
     parts = [f"{k}={_fmt(v)}" for k, v in reading.items() if k in AXES and str(v) != ANY]

@@ -17,8 +17,8 @@ import pandas as pd
 import yaml
 
 from .claims import literal_rows, status_counts
-from .compare import DEFAULT_REL_TOL, STATUSES
-from .readings import AXES, ALL_AXES, ANY, baseline, option_text
+from .compare import STATUSES
+from .readings import AXES, ALL_AXES, ANY, baseline, literal_mask, option_text
 
 TEMPLATE_DIR = Path(__file__).with_name("templates")
 PACKAGES = ("numpy", "scipy", "control", "slycot", "matplotlib", "pandas", "jinja2", "snakemake")
@@ -160,6 +160,11 @@ def rule_times(benchmark_dir):
     return out
 
 
+def _box(config, registry):
+    from .stages.paper import uncertainty_box
+    return uncertainty_box(config, registry)
+
+
 def build_context(claims, registry, config, figures, commit="unknown", generated=None, montecarlo=None,
                   tables=None, timings=None):
     """Everything the template shows.
@@ -221,6 +226,7 @@ def build_context(claims, registry, config, figures, commit="unknown", generated
         "montecarlo": [] if montecarlo is None else montecarlo.to_dict("records"),
         "tables": [(title, text, html_table(df)) for title, text, df in (tables or [])],
         "montecarlo_config": config.get("montecarlo", {}),
+        "box_percent": f"{100 * _box(config, registry):g}",
         "versions": versions(), "commit": commit,
         "config": yaml.safe_dump(config, sort_keys=False),
         "generated": generated or _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
@@ -238,13 +244,7 @@ def render_report(context):
 def _literal(df, config, keep=()):
     """Rows of a stage table at the literal reading (axes "*" or the first configured option);
     the axes in ``keep`` are not filtered."""
-    from .readings import axis_values
-    base = axis_values(baseline(config["readings"]))
-    mask = pd.Series(True, index=df.index)
-    for a in ALL_AXES:
-        if a in df.columns and a not in keep:
-            mask &= df[a].astype(str).isin([ANY, base[a]])
-    return df[mask]
+    return df[literal_mask(df, baseline(config["readings"]), keep)]
 
 
 def stage_tables(t, config):
@@ -272,7 +272,7 @@ def stage_tables(t, config):
         shown = tr.assign(value=tr["value"].where(tr["text"].fillna("") == "", other=np.nan))
         out.append(("Step-response metrics (Figs. 11, 14; spec of Eq. 39)",
                     "35 degree step with Eq. 44, nominal plant; inf = unstable closed loop, NaN = undefined under "
-                    "the loop reading. Spec: overshoot <= 10 %, rise time about 1.5 s, zero steady-state error.",
+                    "the loop reading. The spec is that of the spec.* claims (Eq. 39).",
                     shown[["quantity", "loop", "value"]]))
     mc = _literal(t["mu_controllers"], config, keep=("loop",))
     if len(mc):

@@ -62,6 +62,16 @@ def read_quantities(path):
     return df
 
 
+def select(df, reading, axes):
+    """Rows of a stage table recorded under ``reading`` on ``axes`` (axis columns compared as text)."""
+    from .readings import axis_values
+    want = axis_values({a: reading[a] for a in axes})
+    mask = df.index == df.index
+    for a in axes:
+        mask &= (df[a].astype(str) == want[a]).to_numpy()
+    return df[mask]
+
+
 def read_table(path):
     """Read a stage table, keeping reading-axis columns as text (``"0"``, ``"*"``, ``"exact"``)."""
     head = pd.read_csv(path, nrows=0).columns

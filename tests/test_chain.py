@@ -2,7 +2,6 @@
 
 import control
 import numpy as np
-import pytest
 
 from replication.controllers import eq40, eq44, g_star, order_analysis, siso_entry
 from replication.loops import closed_loop_maps, closed_loop_poles, loop_plant, physical_from_parameters

@@ -1,7 +1,6 @@
 """Claim evaluation and the report on small hand-made tables."""
 
 import numpy as np
-import pandas as pd
 import pytest
 
 from replication.claims import evaluate_claims, literal_rows, status_counts

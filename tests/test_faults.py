@@ -4,14 +4,12 @@ import signal
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import pandas as pd
 import pytest
 
 from replication.tables import write_table
 
-from .conftest import REPO
 
 
 class Boom(RuntimeError):

@@ -1,7 +1,6 @@
 """The workflow end to end in a temporary directory, and bad input at the command line."""
 
 import re
-import shutil
 import subprocess
 import sys
 from pathlib import Path

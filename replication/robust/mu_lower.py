@@ -41,6 +41,20 @@ def delta_from_vectors(a, b, structure):
     return D
 
 
+def _couple(x, y, blocks):
+    """The structured vector built from x and y blockwise: x_i ||y_i|| / ||x_i|| on full blocks,
+    y_i phase(y_i^H x_i) on scalar blocks (z from (a, w), and b from (w, a), of the power step)."""
+    out = np.empty_like(x)
+    for blk, idx in blocks:
+        if blk.kind == "full":
+            nx, ny = _bnorm(x, idx), _bnorm(y, idx)
+            out[:, idx] = x[:, idx] * (ny / np.where(nx > 0, nx, 1))[:, None]
+        else:
+            q = np.einsum("fi,fi->f", np.conj(y[:, idx]), x[:, idx])
+            out[:, idx] = y[:, idx] * _phase(q)[:, None]
+    return out
+
+
 def power_iteration(Ms, structure, b0=None, w0=None, n_iter=120, tol=1e-10):
     """Power iteration for complex structures, all frequencies at once.
 
@@ -68,24 +82,11 @@ def power_iteration(Ms, structure, b0=None, w0=None, n_iter=120, tol=1e-10):
         a = np.einsum("fij,fj->fi", Ms, b)
         beta = np.linalg.norm(a, axis=1)
         a = a / np.where(beta > 0, beta, 1)[:, None]
-        z = np.empty_like(a)
-        for blk, idx in blocks:
-            if blk.kind == "full":
-                na, nw = _bnorm(a, idx), _bnorm(w, idx)
-                z[:, idx] = a[:, idx] * (nw / np.where(na > 0, na, 1))[:, None]
-            else:
-                q = np.einsum("fi,fi->f", np.conj(w[:, idx]), a[:, idx])
-                z[:, idx] = w[:, idx] * _phase(q)[:, None]
+        z = _couple(a, w, blocks)
         w = np.einsum("fij,fj->fi", MH, z)
         nw_all = np.linalg.norm(w, axis=1)
         w = w / np.where(nw_all > 0, nw_all, 1)[:, None]
-        for blk, idx in blocks:
-            if blk.kind == "full":
-                na, nw = _bnorm(a, idx), _bnorm(w, idx)
-                b[:, idx] = w[:, idx] * (na / np.where(nw > 0, nw, 1))[:, None]
-            else:
-                q = np.einsum("fi,fi->f", np.conj(a[:, idx]), w[:, idx])
-                b[:, idx] = a[:, idx] * _phase(q)[:, None]
+        b = _couple(w, a, blocks)
         nb = np.linalg.norm(b, axis=1)
         b = b / np.where(nb > 0, nb, 1)[:, None]
         if np.all(np.abs(beta - beta_old) <= tol * np.maximum(beta, 1e-300)):

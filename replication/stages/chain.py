@@ -5,8 +5,9 @@ import numpy as np
 
 from .. import controllers
 from ..plant import scaled_plant
-from ..readings import MODAL_AXES, axis_values
+from ..readings import MODAL_AXES
 from ..registry import entry
+from ..tables import select
 from ..weights import multiplicative_weight, performance_weight_coefficients
 from . import paper
 from .plants import plants_from_table
@@ -36,10 +37,7 @@ def arm_geometry(reading, coefficients, registry=None):
         length = entry("beam.section", registry).si_value()[0]
         n = paper.n_modes(registry)
         return paper.printed_beam(registry)["J_tot"], 2 / np.sqrt(length) * (-1.0) ** np.arange(n)
-    sel = coefficients
-    for a in MODAL_AXES:
-        sel = sel[sel[a].astype(str) == axis_values(reading)[a]]
-    sel = sel.sort_values("mode")
+    sel = select(coefficients, reading, MODAL_AXES).sort_values("mode")
     return float(sel["J_tot"].iloc[0]), sel["phi_tip"].to_numpy()
 
 

@@ -1,7 +1,6 @@
 """Stage ``modal``: beam-data consistency, eigenvalues and modal coefficients
 (Sec. 2 and 4, Eqs. 4-17, 31-36) under every modal reading."""
 
-import numpy as np
 import pandas as pd
 
 from ..beam import beam_data, hub_inertia, total_inertia

@@ -7,7 +7,8 @@ import pandas as pd
 from ..loops import closed_loop_poles, loop_plant
 from ..montecarlo import draw_plants
 from ..plant import stability_class
-from ..readings import MODAL_AXES, axis_values, baseline
+from ..readings import MODAL_AXES, baseline
+from ..registry import entry
 from .chain import arm_geometry, nominal, published_controllers, weights
 from .mu import closed_loop_frequency_data
 from .timeresp import responses
@@ -33,7 +34,7 @@ def compute_chunk(config, parameters, coefficients, ours, chunk, registry=None):
     Ks = dict(published_controllers(registry))
     if ours is not None:
         Ks["ours"] = ours
-    theta_d = np.deg2rad(35.0)
+    theta_d = np.deg2rad(float(entry("fig11.step_input", registry).published))
     t = np.linspace(0.0, 20.0, 1001)
     omega = np.logspace(-3, 4, 400)
     rows = []

@@ -7,7 +7,7 @@ import pandas as pd
 
 from ..loops import closed_loop_poles, loop_plant
 from ..plant import stability_class
-from ..readings import axis_values, baseline, downstream_plant_readings
+from ..readings import axis_values, downstream_plant_readings, is_literal
 from ..robust import freqresp, mussv
 from ..tables import quantities_frame, quantity_row
 from .chain import arm_geometry, nominal, published_controllers, weights
@@ -102,7 +102,6 @@ def compute(config, parameters, coefficients, registry=None, ours=None):
     Wm, Wp, Wu = weights(config, registry)
     Kh = published_controllers(registry)["eq44"]
     rd = config["readings"]
-    base = baseline(rd)
     rows, curves, per_controller = [], [], []
     others = {"eq40": published_controllers(registry)["eq40"], "eq44": Kh}
     if ours is not None:
@@ -152,7 +151,7 @@ def compute(config, parameters, coefficients, registry=None, ours=None):
             rows.append(quantity_row("rs_margin", 1.0 / wmt.max(), r, evidence="1 / ||W_m T||_inf"))
             kk = int(np.argmax(ks))
             rows.append(quantity_row("ks_peak", ks.max(), r, evidence=f"max sigma-bar(K-hat S) at {omega[kk]:.4g} rad/s"))
-            is_base = all(axis_values(pr)[a] in ("*", axis_values(base)[a]) for a in pr) and loop == base["loop"]
+            is_base = is_literal(r, rd)
             for ds in rd["delta_structure"]:
                 N = n_matrix(d, rd["n12"][0])
                 rs = mussv(N[:2, :2], DELTA_BLK[ds], lower=is_base)

@@ -1,20 +1,18 @@
 """Stage ``pid``: the PID of App. C (Figs. 16-18), tuned by a stated reproducible method,
 against the robust controller of Eq. 44."""
 
-import control
 import numpy as np
 import pandas as pd
 
 from ..compare import UNDEFINED
 from ..loops import loop_plant, physical_from_parameters
 from ..pid import pid_loop, total_variation_excess, tune_pid
-from ..readings import axis_values, baseline, downstream_plant_readings
+from ..readings import axis_values, downstream_plant_readings, is_literal
 from ..registry import entry
 from ..tables import quantities_frame, quantity_row
 from ..timeresp import simulate
-from . import paper
 from .chain import arm_geometry, nominal, published_controllers
-from .timeresp import HORIZON, N_STEPS, SPEC, responses
+from .timeresp import HORIZON, N_STEPS, responses, spec
 
 
 CURVE_COLUMNS = ["t", "theta_pid", "tip_pid", "tau_pid", "theta_robust", "tip_robust", "tau_robust"]
@@ -31,8 +29,8 @@ def compute(config, parameters, coefficients, registry=None):
     Kh = published_controllers(registry)["eq44"]
     theta_d = np.deg2rad(float(entry("fig11.step_input", registry).published))
     t = np.linspace(0.0, HORIZON, N_STEPS)
+    sp = spec(registry)
     rd = config["readings"]
-    base = baseline(rd)
     rows, gains, curves = [], [], []
     for pr in downstream_plant_readings(rd):
         G = nominal(parameters, pr)
@@ -42,7 +40,7 @@ def compute(config, parameters, coefficients, registry=None):
         if s_r:
             budget, source = float(np.max(np.abs(tau_r))), "the robust controller's peak torque"
         else:
-            budget = torque_budget(J, theta_d, SPEC["rise_time"] / 1.2)
+            budget = torque_budget(J, theta_d, sp["rise_time_printed"])
             source = ("4 J theta_d / t_r^2 with t_r = 1.5 s (the robust loop is unstable, so its peak "
                       "torque is no budget)")
         tun = tune_pid(arm, theta_d, t, budget)
@@ -50,7 +48,7 @@ def compute(config, parameters, coefficients, registry=None):
                       "peak_torque": tun.peak_torque, "budget": budget, "stable": tun.stable})
         method = (f"minimum ITAE over {HORIZON:g} s, peak |tau| <= {budget:.3g} N m ({source}); "
                   f"Kp = {tun.kp:.4g}, Ki = {tun.ki:.4g}, Kd = {tun.kd:.4g}")
-        is_base = all(axis_values(pr)[a] in ("*", axis_values(base)[a]) for a in pr)
+        is_base = is_literal(pr, rd)
         if not tun.stable:
             if is_base:
                 nan = np.full_like(t, np.nan)
@@ -65,9 +63,9 @@ def compute(config, parameters, coefficients, registry=None):
         y = simulate(pid_loop(arm, tun.kp, tun.ki, tun.kd), t, np.full((1, t.size), theta_d))
         th_p, tip_p, tau_p = y[0], y[1], y[2]
         e_ss = theta_d - th_p[-1]
-        rows.append(quantity_row("pid_has_ss_error", bool(abs(e_ss) > SPEC["ss_error_fraction"] * theta_d), pr,
+        rows.append(quantity_row("pid_has_ss_error", bool(abs(e_ss) > sp["ss_error_fraction"] * theta_d), pr,
                                  evidence=f"PID steady-state error {np.rad2deg(e_ss):.3g} deg after {HORIZON:g} s "
-                                          f"(error if > {100 * SPEC['ss_error_fraction']:g} % of theta_d); {method}"))
+                                          f"(error if > {100 * sp['ss_error_fraction']:g} % of theta_d); {method}"))
         if s_r:
             osc_a = total_variation_excess(th_p) > total_variation_excess(th_r)
             osc_t = total_variation_excess(tip_p) > total_variation_excess(tip_r)

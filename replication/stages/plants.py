@@ -7,7 +7,7 @@ import pandas as pd
 from ..plant import (PlantParameters, corner_plants, freqresp, plant_ss, plant_tf, poles,
                      stability_class)
 from ..readings import MODAL_AXES, PLANT_AXES, axis_values, plant_readings
-from ..tables import quantities_frame, quantity_row
+from ..tables import quantities_frame, quantity_row, select
 from . import paper
 
 #: Frequencies [rad/s] at which Eq. 41 is compared with Eq. 18 and the state space.
@@ -27,10 +27,7 @@ def nominal_plant(reading, coefficients, registry=None):
     zeta = float(reading["damping"])
     if reading["plant_parameters"] == "printed":
         return paper.printed_plant(zeta, registry)
-    sel = coefficients
-    for a in MODAL_AXES:
-        sel = sel[sel[a].astype(str) == str(reading[a])]
-    sel = sel.sort_values("mode")
+    sel = select(coefficients, reading, MODAL_AXES).sort_values("mode")
     if sel.empty:
         raise ValueError(f"modal coefficients: no row for reading {reading}")
     return PlantParameters(sel["beta"].to_numpy(), sel["eta"].to_numpy(), sel["omega"].to_numpy(),
@@ -88,11 +85,7 @@ def compute(config, coefficients, registry=None):
 
 def plants_from_table(parameters, reading):
     """Rebuild (nominal, corners) of one plant reading from the ``parameters`` table."""
-    sel = parameters
-    want = axis_values(reading)
-    for a in PLANT_AXES:
-        sel = sel[sel[a].astype(str) == want[a]]
-    sel = sel.sort_values("plant")
+    sel = select(parameters, reading, PLANT_AXES).sort_values("plant")
     if sel.empty:
         raise ValueError(f"plant parameters: no rows for reading {reading}")
     n = sum(1 for c in sel.columns if c.startswith("beta"))

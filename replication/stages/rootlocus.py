@@ -5,7 +5,7 @@ import pandas as pd
 
 from ..controllers import g_star, siso_entry
 from ..plant import stability_class
-from ..readings import axis_values, baseline, downstream_plant_readings
+from ..readings import axis_values, downstream_plant_readings, is_literal
 from ..rootlocus import root_locus
 from ..tables import quantities_frame, quantity_row
 from .chain import nominal, published_controllers
@@ -38,7 +38,6 @@ def compute(config, parameters, registry=None):
     """Tables of the rootlocus stage: ``quantities``, ``unit_gain`` and ``loci`` (literal reading)."""
     Ks = published_controllers(registry)
     rows, unit, loci_rows = [], [], []
-    base = baseline(config["readings"])
     for pr in downstream_plant_readings(config["readings"]):
         G = nominal(parameters, pr)
         for cname, K in Ks.items():
@@ -62,7 +61,7 @@ def compute(config, parameters, registry=None):
                                 f"unit-gain poles within {dist:.2g} (relative; similar if <= {SIMILAR_RTOL})"
                                 for _, o, d, dist, same in sim)
                 rows.append(quantity_row("eq40_offdiagonal_loci_similar", ok, pr, evidence=ev2))
-            is_base = all(axis_values(pr)[a] in ("*", axis_values(base)[a]) for a in pr)
+            is_base = is_literal(pr, config["readings"])
             if is_base:
                 for ij, rl in loci.items():
                     for g, ps in zip(rl.gains, rl.poles):

@@ -12,8 +12,8 @@ import numpy as np
 import pandas as pd
 
 from ..interconnection import generalized_plant
-from ..plant import corner_plants, freqresp, plant_ss, poles
-from ..readings import axis_values, baseline, downstream_plant_readings, label
+from ..plant import corner_plants, plant_ss, poles
+from ..readings import axis_values, downstream_plant_readings, is_literal, label
 from ..robust import freqresp as ss_freqresp
 from ..compare import UNDEFINED
 from ..robust import HinfError, hinfnorm, musyn, reduce, ucover
@@ -54,7 +54,6 @@ def compute(config, parameters, registry=None):
     Wm_printed, Wp, _ = weights(config, registry)
     K40 = published_controllers(registry)["eq40"]
     box = paper.uncertainty_box(config, registry)
-    base = baseline(rd)
     rows, hist, hsv_rows, bode = [], [], [], []
     controller = pd.DataFrame(columns=["matrix", "row", "col", "value"])
     for pr in downstream_plant_readings(rd):
@@ -110,7 +109,7 @@ def compute(config, parameters, registry=None):
             rows.append(quantity_row("reduced_vs_eq40", float(d40), r, evidence=(
                 "max over omega and entries of |K_2 - K_Eq40| / max |K_Eq40|; poles of K_2: " +
                 ", ".join(f"{p:.3g}" for p in np.linalg.eigvals(Kr2.A)))))
-            is_base = all(axis_values(pr)[a] in ("*", axis_values(base)[a]) for a in pr) and wopt == rd["uncertainty_weight"][0]
+            is_base = is_literal(r, rd)
             if is_base:
                 controller = state_space_table(K)
                 F, R = ss_freqresp(K, wb), ss_freqresp(Kr2, wb)

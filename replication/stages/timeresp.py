@@ -13,8 +13,8 @@ import pandas as pd
 from ..compare import UNDEFINED
 from ..loops import closed_loop_maps, closed_loop_poles, loop_plant
 from ..plant import stability_class
-from ..readings import axis_values, baseline, downstream_plant_readings
-from ..registry import entry
+from ..readings import downstream_plant_readings, is_literal
+from ..registry import entry, parse_number
 from ..tables import quantities_frame, quantity_row
 from ..timeresp import decays, simulate, step_metrics
 from . import paper
@@ -22,9 +22,18 @@ from .chain import arm_geometry, nominal, perturbed, published_controllers
 
 HORIZON = 20.0   # s
 N_STEPS = 2001
-#: The spec of Sec. 4.2: overshoot <= 10 %, rise time "about 1.5 s" (taken as <= 1.5 s + 20 %),
-#: zero steady-state error (taken as |e| <= 1 % of theta_d).
-SPEC = {"overshoot": 10.0, "rise_time": 1.8, "ss_error_fraction": 0.01}
+#: "Zero steady-state error" is taken as |e| <= 1 % of theta_d (a stated choice).
+SS_ERROR_FRACTION = 0.01
+
+
+def spec(registry=None):
+    """The spec of Sec. 4.2 from the registry: overshoot bound, rise time "about" the printed
+    value within the entry's tolerance, and the steady-state error fraction."""
+    rise = entry("spec.rise_time", registry)
+    return {"overshoot": parse_number(entry("spec.overshoot", registry).published),
+            "rise_time_printed": parse_number(rise.published),
+            "rise_time": parse_number(rise.published) * (1 + rise.tolerance),
+            "ss_error_fraction": SS_ERROR_FRACTION}
 
 QUANTITIES = ("overshoot_nominal", "rise_time_nominal", "ss_error_nominal", "settling_time_nominal",
               "peak_torque_nominal", "spec_met_nominal", "spec_met_perturbed", "tip_vibration_suppressed",
@@ -80,9 +89,9 @@ def higher_modes(config, K, theta_d, t, registry=None):
         f"(negligible if <= {100 * HIGHER_MODE_TOL:g} %)")
 
 
-def spec_met(m, theta_d):
-    return bool(m.bounded and m.overshoot <= SPEC["overshoot"] and m.rise_time <= SPEC["rise_time"]
-                and abs(m.ss_error) <= SPEC["ss_error_fraction"] * theta_d)
+def spec_met(m, theta_d, sp):
+    return bool(m.bounded and m.overshoot <= sp["overshoot"] and m.rise_time <= sp["rise_time"]
+                and abs(m.ss_error) <= sp["ss_error_fraction"] * theta_d)
 
 
 def compute(config, parameters, coefficients, registry=None):
@@ -90,8 +99,8 @@ def compute(config, parameters, coefficients, registry=None):
     Ks = published_controllers(registry)
     theta_d = np.deg2rad(float(entry("fig11.step_input", registry).published))
     t = np.linspace(0.0, HORIZON, N_STEPS)
+    sp = spec(registry)
     rd = config["readings"]
-    base = baseline(rd)
     rows, curves = [], []
     hm = None
     for pr in downstream_plant_readings(rd):
@@ -123,10 +132,10 @@ def compute(config, parameters, coefficients, registry=None):
             rows.append(quantity_row("settling_time_nominal", m_n.settling_time, r, evidence=why))
             peak_n = float(np.max(np.abs(tau_n))) if s_n else np.inf
             rows.append(quantity_row("peak_torque_nominal", peak_n, r, evidence=why))
-            spec_txt = (f"spec: overshoot <= {SPEC['overshoot']:g} %, rise <= {SPEC['rise_time']:g} s, "
-                        f"|e_ss| <= {100 * SPEC['ss_error_fraction']:g} % of theta_d; ")
-            rows.append(quantity_row("spec_met_nominal", spec_met(m_n, theta_d), r, evidence=spec_txt + why))
-            rows.append(quantity_row("spec_met_perturbed", spec_met(m_p, theta_d), r, evidence=spec_txt + why))
+            spec_txt = (f"spec: overshoot <= {sp['overshoot']:g} %, rise <= {sp['rise_time']:g} s, "
+                        f"|e_ss| <= {100 * sp['ss_error_fraction']:g} % of theta_d; ")
+            rows.append(quantity_row("spec_met_nominal", spec_met(m_n, theta_d, sp), r, evidence=spec_txt + why))
+            rows.append(quantity_row("spec_met_perturbed", spec_met(m_p, theta_d, sp), r, evidence=spec_txt + why))
             rows.append(quantity_row("tip_vibration_suppressed", bool(s_n and decays(t, tip_n)), r, evidence=why))
             if s_n and s_p:
                 rms_n, rms_p = np.sqrt(np.mean(tip_n ** 2)), np.sqrt(np.mean(tip_p ** 2))
@@ -142,7 +151,7 @@ def compute(config, parameters, coefficients, registry=None):
             if hm is None:  # independent of the plant reading: computed once
                 hm = higher_modes(config, Ks["eq44"], theta_d, t, registry)
                 rows.append(quantity_row("higher_modes_negligible", hm[0], {"loop": loop}, evidence=hm[1]))
-            is_base = all(axis_values(pr)[a] in ("*", axis_values(base)[a]) for a in pr) and loop == "physical"
+            is_base = is_literal(pr, rd) and loop == "physical"   # the literal loop has no theta
             if is_base:
                 s40, th40, tip40, tau40 = responses(Gpl, Ks["eq40"], theta_d, t)
                 curves.append(pd.DataFrame({"t": t, "theta_nominal": th_n, "theta_perturbed": th_p,

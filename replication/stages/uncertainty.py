@@ -1,7 +1,6 @@
 """Stage ``uncertainty``: relative errors of the corner plants (Fig. 6) and
 whether W_m of Eq. 38 bounds them, under every uncertainty reading."""
 
-import numpy as np
 import pandas as pd
 
 from ..plant import freqresp_many
