@@ -80,7 +80,7 @@ BASELINE = Path("tests") / "baseline" / "claims.json"
 
 def _side(spec, workdir):
     """Resolve a diff side: "paper", a path, or a git revision (built in a temporary worktree)."""
-    from .diff import paper_side, read_claims
+    from .claims.diff import paper_side, read_claims
     if spec == "paper":
         return paper_side()
     if Path(spec).exists():
@@ -104,7 +104,7 @@ def diff_main(args, workdir):
     """``replicate diff``; returns the exit status."""
     import argparse
 
-    from .diff import diff_claims, read_claims, render, write_baseline
+    from .claims.diff import diff_claims, read_claims, render, write_baseline
     ap = argparse.ArgumentParser(prog="replicate diff", add_help=True)
     ap.add_argument("sides", nargs="*")
     ap.add_argument("--baseline", action="store_true")
@@ -145,7 +145,7 @@ def main(argv=None):
             print(f"replicate: {exc}", file=sys.stderr)
             return 2
     if argv and argv[0] == "figures":
-        from .figure_baseline import check_figures, update_baseline
+        from .report.figure_baseline import check_figures, update_baseline
         wd = Path(os.getcwd())
         base = wd / "tests" / "baseline" / "figures" / "fast"
         if "--baseline" in argv[1:]:

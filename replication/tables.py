@@ -15,7 +15,7 @@ import control
 import numpy as np
 import pandas as pd
 
-from .readings import ALL_AXES, ANY, _fmt
+from .claims.readings import ALL_AXES, ANY, _fmt
 
 QUANTITY_COLUMNS = ("quantity", "index") + ALL_AXES + ("value", "text", "evidence")
 
@@ -64,7 +64,7 @@ def read_quantities(path):
 
 def select(df, reading, axes):
     """Rows of a stage table recorded under ``reading`` on ``axes`` (axis columns compared as text)."""
-    from .readings import axis_values
+    from .claims.readings import axis_values
     want = axis_values({a: reading[a] for a in axes})
     mask = df.index == df.index
     for a in axes:

@@ -3,15 +3,15 @@
 import control
 import numpy as np
 
-from replication.controllers import eq40, eq44, g_star, order_analysis, siso_entry
-from replication.loops import closed_loop_maps, closed_loop_poles, loop_plant, physical_from_parameters
-from replication.modal import modal_model
-from replication.plant import PlantParameters, physical_plant, plant_tf
-from replication.registry import entry
+from replication.analysis.controllers import eq40, eq44, g_star, order_analysis, siso_entry
+from replication.analysis.loops import closed_loop_maps, closed_loop_poles, loop_plant, physical_from_parameters
+from replication.model.modal import modal_model
+from replication.model.plant import PlantParameters, physical_plant, plant_tf
+from replication.claims.registry import entry
 from replication.robust import freqresp, mussv
-from replication.rootlocus import root_locus
+from replication.analysis.rootlocus import root_locus
 from replication.stages.mu import closed_loop_frequency_data, n_matrix, weight_limit
-from replication.weights import multiplicative_weight, performance_weight_coefficients
+from replication.model.weights import multiplicative_weight, performance_weight_coefficients
 
 from .conftest import PAPER
 

@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from replication.claims import evaluate_claims, literal_rows, status_counts
+from replication.claims.evaluate import evaluate_claims, literal_rows, status_counts
 from replication.config import validate_config
-from replication.readings import baseline
-from replication.registry import parse_registry
+from replication.claims.readings import baseline
+from replication.claims.registry import parse_registry
 from replication.tables import quantities_frame, quantity_row
 
 REG = parse_registry("""entries:
@@ -62,8 +62,8 @@ def test_existing_stage_without_the_quantity_is_an_error():
 
 
 def test_figure_claims_follow_locations():
-    from replication.registry import load_registry
-    from replication.report import figure_claims
+    from replication.claims.registry import load_registry
+    from replication.report.page import figure_claims
     reg = load_registry()
     assert "fig10.NP" in figure_claims("fig10", reg)
     assert "appc.angle_oscillatory" in figure_claims("fig16", reg)
@@ -72,8 +72,8 @@ def test_figure_claims_follow_locations():
 
 
 def test_montecarlo_chunks_partition_the_draws():
-    from replication.montecarlo import draw_plants
-    from replication.plant import PlantParameters
+    from replication.analysis.montecarlo import draw_plants
+    from replication.model.plant import PlantParameters
     nom = PlantParameters([1.15, 2.68], [0.83, -0.45], [10.2, 104.1])
     whole = draw_plants(nom, 0.25, 10, 7, 0, 1)
     parts = [p for c in range(3) for p in draw_plants(nom, 0.25, 10, 7, c, 3)]
@@ -85,7 +85,7 @@ def test_montecarlo_chunks_partition_the_draws():
 
 
 def test_verdict_rule():
-    from replication.report import verdict
+    from replication.report.page import verdict
     base = {"reproduced": 5, "close": 1, "discrepant": 0, "contradicted": 0, "not-determinable": 3, "pending": 0}
     assert verdict(base) == "full"
     assert verdict({**base, "contradicted": 2}) == "partial"

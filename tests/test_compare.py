@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from replication.compare import STATUSES, compare, round_printed
+from replication.claims.compare import STATUSES, compare, round_printed
 
 
 @pytest.mark.parametrize("published, value, status", [
@@ -78,7 +78,7 @@ def test_digits_properties(pub, rel, tol):
 
 
 def test_undefined_under_a_reading_is_not_determinable():
-    from replication.compare import UNDEFINED
+    from replication.claims.compare import UNDEFINED
     for rule, pub in (("digits", "1.5"), ("holds", "holds"), ("at_most", "10")):
         assert compare(pub, UNDEFINED, rule).status == "not-determinable"
 

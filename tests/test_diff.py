@@ -9,7 +9,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from replication.diff import BASELINE_COLUMNS, diff_claims, paper_side, read_claims, render, write_baseline
+from replication.claims.diff import BASELINE_COLUMNS, diff_claims, paper_side, read_claims, render, write_baseline
 
 REPO = Path(__file__).resolve().parent.parent
 

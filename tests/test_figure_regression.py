@@ -4,7 +4,7 @@ from pathlib import Path
 
 import pytest
 
-from replication.figure_baseline import check_figures, sha256, update_baseline, version_key
+from replication.report.figure_baseline import check_figures, sha256, update_baseline, version_key
 
 REPO = Path(__file__).resolve().parent.parent
 BASELINE = REPO / "tests" / "baseline" / "figures" / "fast"

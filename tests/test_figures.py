@@ -5,7 +5,7 @@ import hashlib
 import numpy as np
 import pandas as pd
 
-from replication.figures import relative_error_figure, save_figure
+from replication.report.figures import relative_error_figure, save_figure
 
 
 def _curves():

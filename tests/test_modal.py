@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from replication.compare import compare
+from replication.claims.compare import compare
 from replication.errors import ParameterError
-from replication.modal import cantilever_lambdas, modal_model, mode_mu, unit_shape
+from replication.model.modal import cantilever_lambdas, modal_model, mode_mu, unit_shape
 
 from .conftest import PAPER
 

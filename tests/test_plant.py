@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from replication.errors import ParameterError
-from replication.modal import modal_model
-from replication.plant import (PlantParameters, characteristic_polynomial, corner_plants, freqresp,
+from replication.model.modal import modal_model
+from replication.model.plant import (PlantParameters, characteristic_polynomial, corner_plants, freqresp,
                                freqresp_many, inv_stack, physical_plant, plant_ss, plant_tf, poles,
                                scaled_plant, stability_class)
 

@@ -3,7 +3,7 @@
 import pytest
 
 from replication.errors import RegistryError
-from replication.registry import (load_registry, parse_number, parse_registry, printed_decimals,
+from replication.claims.registry import (load_registry, parse_number, parse_registry, printed_decimals,
                                   printed_lambdas, printed_plant_parameters)
 from replication.stages import AVAILABLE
 

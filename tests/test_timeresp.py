@@ -4,7 +4,7 @@ import control
 import numpy as np
 import pytest
 
-from replication.timeresp import decays, simulate, step_metrics
+from replication.analysis.timeresp import decays, simulate, step_metrics
 
 
 @pytest.mark.parametrize("zeta", [0.2, 0.5, 0.7])

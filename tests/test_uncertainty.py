@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from replication.plant import PlantParameters, corner_plants, poles, scaled_plant
-from replication.uncertainty import (binned_max, cover_check, distinct_curves, frequency_grid,
+from replication.model.plant import PlantParameters, corner_plants, poles, scaled_plant
+from replication.model.uncertainty import (binned_max, cover_check, distinct_curves, frequency_grid,
                                      relative_errors, sigma_max_stack, unbounded_frequencies)
-from replication.weights import magnitude, multiplicative_weight, performance_weight, template_parameters
+from replication.model.weights import magnitude, multiplicative_weight, performance_weight, template_parameters
 
 NOM = PlantParameters([1.15, 2.68], [0.83, -0.45], [10.2, 104.1])
 W = np.logspace(-2, 4, 500)

@@ -8,8 +8,8 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from replication.readings import ALL_AXES
-from replication.registry import load_registry
+from replication.claims.readings import ALL_AXES
+from replication.claims.registry import load_registry
 from replication.stages import AVAILABLE
 
 REPO = Path(__file__).resolve().parent.parent
@@ -67,10 +67,10 @@ def test_workflow_end_to_end(fast_run):
     assert not results_after_dry_run
     # Each rule lists the package modules it uses, and not those of other stages.
     inputs = _rule_inputs(text)
-    assert "replication/modal.py" in inputs["modal"] and "replication/uncertainty.py" not in inputs["modal"]
+    assert "replication/model/modal.py" in inputs["modal"] and "replication/model/uncertainty.py" not in inputs["modal"]
     assert "replication/stages/uncertainty.py" in inputs["uncertainty"]
-    assert "replication/compare.py" in inputs["claims"]
-    assert "replication/templates/report.html.j2" in inputs["report"]
+    assert "replication/claims/compare.py" in inputs["claims"]
+    assert "replication/report/templates/report.html.j2" in inputs["report"]
 
     assert run.returncode == 0, run.stderr[-3000:]
     assert "Report:" in run.stdout

@@ -3,12 +3,12 @@ plants, arm geometry and weights (all from the registry and the upstream tables)
 
 import numpy as np
 
-from .. import controllers
-from ..plant import scaled_plant
-from ..readings import MODAL_AXES
-from ..registry import entry
+from ..analysis import controllers
+from ..model.plant import scaled_plant
+from ..claims.readings import MODAL_AXES
+from ..claims.registry import entry
 from ..tables import select
-from ..weights import multiplicative_weight, performance_weight_coefficients
+from ..model.weights import multiplicative_weight, performance_weight_coefficients
 from . import paper
 from .plants import plants_from_table
 

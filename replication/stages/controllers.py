@@ -3,8 +3,8 @@
 import numpy as np
 import pandas as pd
 
-from ..controllers import order_analysis
-from ..plant import stability_class
+from ..analysis.controllers import order_analysis
+from ..model.plant import stability_class
 from ..tables import quantities_frame, quantity_row
 from .chain import published_controllers
 

@@ -3,9 +3,9 @@
 
 import pandas as pd
 
-from ..beam import beam_data, hub_inertia, total_inertia
-from ..modal import cantilever_lambdas, modal_model
-from ..readings import MODAL_AXES, modal_readings
+from ..model.beam import beam_data, hub_inertia, total_inertia
+from ..model.modal import cantilever_lambdas, modal_model
+from ..claims.readings import MODAL_AXES, modal_readings
 from ..tables import quantities_frame, quantity_row
 from . import paper
 

@@ -5,9 +5,9 @@ limit that S + T = I puts on the printed weights."""
 import numpy as np
 import pandas as pd
 
-from ..loops import closed_loop_poles, loop_plant
-from ..plant import stability_class
-from ..readings import axis_values, downstream_plant_readings, is_literal
+from ..analysis.loops import closed_loop_poles, loop_plant
+from ..model.plant import stability_class
+from ..claims.readings import axis_values, downstream_plant_readings, is_literal
 from ..robust import freqresp, mussv
 from ..tables import quantities_frame, quantity_row
 from .chain import arm_geometry, nominal, published_controllers, weights

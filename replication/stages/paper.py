@@ -1,8 +1,8 @@
 """The paper's data as the stages use them: registry values with config overrides."""
 
-from ..beam import BeamSection
-from ..plant import PlantParameters
-from ..registry import entry, parse_number, printed_plant_parameters
+from ..model.beam import BeamSection
+from ..model.plant import PlantParameters
+from ..claims.registry import entry, parse_number, printed_plant_parameters
 
 
 def section(config, registry=None):

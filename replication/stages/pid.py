@@ -4,13 +4,13 @@ against the robust controller of Eq. 44."""
 import numpy as np
 import pandas as pd
 
-from ..compare import UNDEFINED
-from ..loops import loop_plant, physical_from_parameters
-from ..pid import pid_loop, total_variation_excess, tune_pid
-from ..readings import axis_values, downstream_plant_readings, is_literal
-from ..registry import entry
+from ..claims.compare import UNDEFINED
+from ..analysis.loops import loop_plant, physical_from_parameters
+from ..analysis.pid import pid_loop, total_variation_excess, tune_pid
+from ..claims.readings import axis_values, downstream_plant_readings, is_literal
+from ..claims.registry import entry
 from ..tables import quantities_frame, quantity_row
-from ..timeresp import simulate
+from ..analysis.timeresp import simulate
 from .chain import arm_geometry, nominal, published_controllers
 from .timeresp import HORIZON, N_STEPS, responses, spec
 

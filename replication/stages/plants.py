@@ -4,9 +4,9 @@ plants of Eq. 37 under every plant reading."""
 import numpy as np
 import pandas as pd
 
-from ..plant import (PlantParameters, corner_plants, freqresp, plant_ss, plant_tf, poles,
+from ..model.plant import (PlantParameters, corner_plants, freqresp, plant_ss, plant_tf, poles,
                      stability_class)
-from ..readings import MODAL_AXES, PLANT_AXES, axis_values, plant_readings
+from ..claims.readings import MODAL_AXES, PLANT_AXES, axis_values, plant_readings
 from ..tables import quantities_frame, quantity_row, select
 from . import paper
 

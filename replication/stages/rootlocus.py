@@ -3,10 +3,10 @@
 import numpy as np
 import pandas as pd
 
-from ..controllers import g_star, siso_entry
-from ..plant import stability_class
-from ..readings import axis_values, downstream_plant_readings, is_literal
-from ..rootlocus import root_locus
+from ..analysis.controllers import g_star, siso_entry
+from ..model.plant import stability_class
+from ..claims.readings import axis_values, downstream_plant_readings, is_literal
+from ..analysis.rootlocus import root_locus
 from ..tables import quantities_frame, quantity_row
 from .chain import nominal, published_controllers
 

@@ -6,9 +6,9 @@ import control
 import numpy as np
 import pandas as pd
 
-from ..loops import closed_loop_maps, closed_loop_poles, loop_plant
-from ..plant import stability_class
-from ..readings import axis_values, downstream_plant_readings
+from ..analysis.loops import closed_loop_maps, closed_loop_poles, loop_plant
+from ..model.plant import stability_class
+from ..claims.readings import axis_values, downstream_plant_readings
 from ..tables import quantities_frame, quantity_row
 from .chain import arm_geometry, nominal, perturbed, published_controllers
 

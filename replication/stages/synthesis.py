@@ -11,14 +11,14 @@ import control
 import numpy as np
 import pandas as pd
 
-from ..interconnection import generalized_plant
-from ..plant import corner_plants, plant_ss, poles
-from ..readings import axis_values, downstream_plant_readings, is_literal, label
+from ..analysis.interconnection import generalized_plant
+from ..model.plant import corner_plants, plant_ss, poles
+from ..claims.readings import axis_values, downstream_plant_readings, is_literal, label
 from ..robust import freqresp as ss_freqresp
-from ..compare import UNDEFINED
+from ..claims.compare import UNDEFINED
 from ..robust import HinfError, hinfnorm, musyn, reduce, ucover
 from ..tables import quantities_frame, quantity_row, state_space_table
-from ..uncertainty import frequency_grid
+from ..model.uncertainty import frequency_grid
 from . import paper
 from .chain import nominal, published_controllers, weights
 

@@ -10,13 +10,13 @@ import control
 import numpy as np
 import pandas as pd
 
-from ..compare import UNDEFINED
-from ..loops import closed_loop_maps, closed_loop_poles, loop_plant
-from ..plant import stability_class
-from ..readings import downstream_plant_readings, is_literal
-from ..registry import entry, parse_number
+from ..claims.compare import UNDEFINED
+from ..analysis.loops import closed_loop_maps, closed_loop_poles, loop_plant
+from ..model.plant import stability_class
+from ..claims.readings import downstream_plant_readings, is_literal
+from ..claims.registry import entry, parse_number
 from ..tables import quantities_frame, quantity_row
-from ..timeresp import decays, simulate, step_metrics
+from ..analysis.timeresp import decays, simulate, step_metrics
 from . import paper
 from .chain import arm_geometry, nominal, perturbed, published_controllers
 
@@ -63,10 +63,10 @@ def higher_modes(config, K, theta_d, t, registry=None):
     (value, evidence)
         True/False, or :data:`UNDEFINED` when either closed loop is unstable.
     """
-    from ..beam import beam_data
-    from ..modal import modal_model
-    from ..plant import physical_plant
-    from ..readings import MODAL_AXES
+    from ..model.beam import beam_data
+    from ..model.modal import modal_model
+    from ..model.plant import physical_plant
+    from ..claims.readings import MODAL_AXES
     rd = config["readings"]
     lit = {a: rd[a][0] for a in MODAL_AXES}
     b = beam_data(paper.section(config, registry), paper.printed_beam(registry), paper.payload_mass(config, registry),

@@ -3,12 +3,12 @@ whether W_m of Eq. 38 bounds them, under every uncertainty reading."""
 
 import pandas as pd
 
-from ..plant import freqresp_many
-from ..readings import ANY, PLANT_AXES, UNCERTAINTY_AXES, axis_values, baseline, uncertainty_readings
+from ..model.plant import freqresp_many
+from ..claims.readings import ANY, PLANT_AXES, UNCERTAINTY_AXES, axis_values, baseline, uncertainty_readings
 from ..tables import quantities_frame, quantity_row
-from ..uncertainty import (binned_max, cover_check, distinct_curves, frequency_grid,
+from ..model.uncertainty import (binned_max, cover_check, distinct_curves, frequency_grid,
                            relative_errors, unbounded_frequencies)
-from ..weights import magnitude, multiplicative_weight
+from ..model.weights import magnitude, multiplicative_weight
 from . import paper
 from .plants import plants_from_table
 

@@ -6,7 +6,7 @@ rule claims:
     input:
         registry=REGISTRY,
         quantities=expand("results/{stage}/quantities.csv", stage=AVAILABLE),
-        code=CORE + pkg("claims.py", "compare.py"),
+        code=code_inputs("claims"),
     output:
         claims="results/claims.csv",
     params:

@@ -1,12 +1,8 @@
-CHAIN = CORE + pkg("controllers.py", "loops.py", "rootlocus.py", "weights.py", "stages/chain.py",
-                   "stages/plants.py")
-
 
 rule controllers:
     """Orders and stability of the published controllers (Eqs. 40, 44)."""
     input:
-        registry=REGISTRY,
-        code=CHAIN + pkg("stages/controllers.py"),
+        code=code_inputs("controllers"),
     output:
         quantities="results/controllers/quantities.csv",
         residues="results/controllers/residues.csv",
@@ -23,10 +19,9 @@ rule controllers:
 rule stability:
     """Closed loops of Eqs. 40 and 44 under every loop and plant reading (Fig. 7, Sec. 4.3 list)."""
     input:
-        registry=REGISTRY,
         parameters="results/plants/parameters.csv",
         coefficients="results/modal/coefficients.csv",
-        code=CHAIN + pkg("stages/stability.py"),
+        code=code_inputs("stability"),
     output:
         quantities="results/stability/quantities.csv",
         poles="results/stability/poles.csv",
@@ -43,9 +38,8 @@ rule stability:
 rule rootlocus:
     """Root loci of K_ij G*_ij for Eqs. 40 and 44 (Figs. 8, 9)."""
     input:
-        registry=REGISTRY,
         parameters="results/plants/parameters.csv",
-        code=CHAIN + pkg("stages/rootlocus.py"),
+        code=code_inputs("rootlocus"),
     output:
         quantities="results/rootlocus/quantities.csv",
         unit_gain="results/rootlocus/unit_gain.csv",
@@ -63,12 +57,10 @@ rule rootlocus:
 rule mu:
     """NP, RS, RP, ||W_m T||, ||K S|| of Eq. 44 and the limit of the printed weights (Figs. 10, 13)."""
     input:
-        registry=REGISTRY,
         parameters="results/plants/parameters.csv",
         coefficients="results/modal/coefficients.csv",
         controller="results/synthesis/controller.csv",
-        code=CHAIN + pkg("stages/mu.py", "robust/__init__.py", "robust/mu.py", "robust/mu_upper.py",
-                         "robust/mu_lower.py", "robust/structure.py", "robust/lti.py"),
+        code=code_inputs("mu"),
     output:
         quantities="results/mu/quantities.csv",
         curves="results/mu/curves.csv",
@@ -89,10 +81,9 @@ rule mu:
 rule timeresp:
     """Angle, tip deflection and torque after a 35 degree step (Figs. 7, 11, 12, 14)."""
     input:
-        registry=REGISTRY,
         parameters="results/plants/parameters.csv",
         coefficients="results/modal/coefficients.csv",
-        code=CHAIN + pkg("timeresp.py", "modal.py", "stages/timeresp.py"),
+        code=code_inputs("timeresp"),
     output:
         quantities="results/timeresp/quantities.csv",
         curves="results/timeresp/curves.csv",
@@ -110,10 +101,9 @@ rule timeresp:
 rule pid:
     """PID of App. C tuned by minimum ITAE under a torque budget, against Eq. 44 (Figs. 16-18)."""
     input:
-        registry=REGISTRY,
         parameters="results/plants/parameters.csv",
         coefficients="results/modal/coefficients.csv",
-        code=CHAIN + pkg("pid.py", "timeresp.py", "stages/pid.py", "stages/timeresp.py"),
+        code=code_inputs("pid"),
     output:
         quantities="results/pid/quantities.csv",
         gains="results/pid/gains.csv",
@@ -131,12 +121,8 @@ rule pid:
 rule synthesis:
     """Our own DK-iteration mu-synthesis of the paper's problem, its reductions (Fig. 15)."""
     input:
-        registry=REGISTRY,
         parameters="results/plants/parameters.csv",
-        code=CHAIN + pkg("interconnection.py", "uncertainty.py", "stages/synthesis.py", "robust/__init__.py",
-                         "robust/dk.py", "robust/hinf.py", "robust/fitmag.py", "robust/ucover.py",
-                         "robust/reduce.py", "robust/mu.py", "robust/mu_upper.py", "robust/mu_lower.py",
-                         "robust/lti.py", "robust/structure.py"),
+        code=code_inputs("synthesis"),
     output:
         quantities="results/synthesis/quantities.csv",
         history="results/synthesis/history.csv",

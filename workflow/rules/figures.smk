@@ -3,7 +3,7 @@ rule figure_fig06:
     input:
         figure="results/uncertainty/figure.csv",
         envelope="results/uncertainty/envelope.csv",
-        code=pkg("figures.py", "readings.py"),
+        code=code_inputs("figure_fig06"),
     output:
         png="figures/fig06.png",
         svg="figures/fig06.svg",
@@ -21,7 +21,7 @@ rule figure_fig08_09:
     """Replicated Figs. 8 and 9: root loci of K G* for Eqs. 40 and 44."""
     input:
         loci="results/rootlocus/loci.csv",
-        code=pkg("figures.py"),
+        code=code_inputs("figure_fig08_09"),
     output:
         fig08="figures/fig08.png",
         fig08_svg="figures/fig08.svg",
@@ -37,7 +37,7 @@ rule figure_fig10_13:
     """Replicated Figs. 10 and 13: mu plots and sigma-bar(K-hat S) for Eq. 44."""
     input:
         curves="results/mu/curves.csv",
-        code=pkg("figures.py"),
+        code=code_inputs("figure_fig10_13"),
     output:
         fig10="figures/fig10.png",
         fig10_svg="figures/fig10.svg",
@@ -53,7 +53,7 @@ rule figure_time:
     """Replicated Figs. 7, 11, 12 and 14 (physical loop reading)."""
     input:
         curves="results/timeresp/curves.csv",
-        code=pkg("figures.py"),
+        code=code_inputs("figure_time"),
     output:
         fig07="figures/fig07.png",
         fig11="figures/fig11.png",
@@ -70,7 +70,7 @@ rule figure_pid:
     """Replicated Figs. 16-18: robust controller against the tuned PID (nominal plant)."""
     input:
         curves="results/pid/curves.csv",
-        code=pkg("figures.py"),
+        code=code_inputs("figure_pid"),
     output:
         fig16="figures/fig16.png",
         fig17="figures/fig17.png",
@@ -86,7 +86,7 @@ rule figure_fig15:
     """Replicated Fig. 15: Bode magnitudes of our full and reduced controllers."""
     input:
         bode="results/synthesis/bode.csv",
-        code=pkg("figures.py"),
+        code=code_inputs("figure_fig15"),
     output:
         png="figures/fig15.png",
         svg="figures/fig15.svg",

@@ -1,8 +1,7 @@
 rule modal:
     """Beam-data consistency, eigenvalues and modal coefficients (Eqs. 4-17, 31-36)."""
     input:
-        registry=REGISTRY,
-        code=CORE + pkg("modal.py", "stages/modal.py"),
+        code=code_inputs("modal"),
     output:
         quantities="results/modal/quantities.csv",
         coefficients="results/modal/coefficients.csv",

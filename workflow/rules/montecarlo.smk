@@ -5,12 +5,10 @@ MC_CHUNKS = list(range(config["montecarlo"]["chunks"]))
 rule montecarlo_chunk:
     """One chunk of seeded plants: closed-loop stability and peaks per controller."""
     input:
-        registry=REGISTRY,
         parameters="results/plants/parameters.csv",
         coefficients="results/modal/coefficients.csv",
         controller="results/synthesis/controller.csv",
-        code=CHAIN + pkg("montecarlo.py", "stages/montecarlo.py", "stages/mu.py", "stages/timeresp.py",
-                         "timeresp.py"),
+        code=code_inputs("montecarlo_chunk"),
     output:
         chunk="results/montecarlo/chunk_{chunk}.csv",
     params:
@@ -28,7 +26,7 @@ rule montecarlo_gather:
     """Fraction stable and the distributions of peak |W_p S| and peak torque."""
     input:
         chunks=expand("results/montecarlo/chunk_{chunk}.csv", chunk=MC_CHUNKS),
-        code=pkg("stages/montecarlo.py"),
+        code=code_inputs("montecarlo_gather"),
     output:
         summary="results/montecarlo/summary.csv",
     log:

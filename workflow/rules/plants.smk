@@ -1,9 +1,8 @@
 rule plants:
     """Nominal plant G(s) (Eq. 41), its poles and the corner plants of Eq. 37."""
     input:
-        registry=REGISTRY,
         coefficients="results/modal/coefficients.csv",
-        code=CORE + pkg("stages/plants.py"),
+        code=code_inputs("plants"),
     output:
         quantities="results/plants/quantities.csv",
         parameters="results/plants/parameters.csv",

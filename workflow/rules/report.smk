@@ -15,7 +15,7 @@ rule report:
                  "figures/fig09.png", "figures/fig10.png", "figures/fig11.png", "figures/fig12.png",
                  "figures/fig13.png", "figures/fig14.png", "figures/fig15.png", "figures/fig16.png", "figures/fig17.png",
                  "figures/fig18.png"],
-        code=pkg("report.py", "claims.py", "readings.py", "templates/report.html.j2"),
+        code=code_inputs("report"),
     output:
         html="report/index.html",
     params:

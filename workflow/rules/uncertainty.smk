@@ -1,9 +1,8 @@
 rule uncertainty:
     """Relative errors of the 64 corner plants and the W_m cover check (Fig. 6, Eq. 38)."""
     input:
-        registry=REGISTRY,
         parameters="results/plants/parameters.csv",
-        code=CORE + pkg("uncertainty.py", "weights.py", "stages/plants.py", "stages/uncertainty.py"),
+        code=code_inputs("uncertainty"),
     output:
         quantities="results/uncertainty/quantities.csv",
         envelope="results/uncertainty/envelope.csv",

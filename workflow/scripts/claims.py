@@ -1,6 +1,6 @@
 """Thin adapter: rule `claims`."""
-from replication.claims import evaluate_claims
-from replication.registry import load_registry
+from replication.claims.evaluate import evaluate_claims
+from replication.claims.registry import load_registry
 from replication.tables import read_quantities, write_table
 
 p = snakemake.params  # noqa: F821

@@ -2,9 +2,9 @@
 import pandas as pd
 
 from replication.config import validate_config
-from replication.figures import envelope_figure, relative_error_figure, save_figure
-from replication.readings import UNCERTAINTY_AXES, axis_values, baseline
-from replication.report import CAPTIONS
+from replication.report.figures import envelope_figure, relative_error_figure, save_figure
+from replication.claims.readings import UNCERTAINTY_AXES, axis_values, baseline
+from replication.report.page import CAPTIONS
 
 cfg = validate_config({"readings": dict(snakemake.params.readings)})  # noqa: F821
 out = snakemake.output  # noqa: F821

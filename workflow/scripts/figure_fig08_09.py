@@ -1,8 +1,8 @@
 """Thin adapter: rule `figure_fig08_09`."""
 import pandas as pd
 
-from replication.figures import rootlocus_figure, save_figure
-from replication.report import CAPTIONS
+from replication.report.figures import rootlocus_figure, save_figure
+from replication.report.page import CAPTIONS
 
 loci = pd.read_csv(snakemake.input.loci)  # noqa: F821
 out = snakemake.output  # noqa: F821

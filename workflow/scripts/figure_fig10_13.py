@@ -1,8 +1,8 @@
 """Thin adapter: rule `figure_fig10_13`."""
 import pandas as pd
 
-from replication.figures import ks_figure, mu_figure, save_figure
-from replication.report import CAPTIONS
+from replication.report.figures import ks_figure, mu_figure, save_figure
+from replication.report.page import CAPTIONS
 
 curves = pd.read_csv(snakemake.input.curves)  # noqa: F821
 out = snakemake.output  # noqa: F821

@@ -1,8 +1,8 @@
 """Thin adapter: rule `figure_fig15`."""
 import pandas as pd
 
-from replication.figures import bode_figure, save_figure
-from replication.report import CAPTIONS
+from replication.report.figures import bode_figure, save_figure
+from replication.report.page import CAPTIONS
 
 bode = pd.read_csv(snakemake.input.bode)  # noqa: F821
 save_figure(bode_figure(bode, CAPTIONS["fig15"] + "\n(this project's mu-synthesis controller, literal plant "

@@ -2,8 +2,8 @@
 import numpy as np
 import pandas as pd
 
-from replication.figures import save_figure, time_figure
-from replication.report import CAPTIONS
+from replication.report.figures import save_figure, time_figure
+from replication.report.page import CAPTIONS
 
 c = pd.read_csv(snakemake.input.curves)  # noqa: F821
 out = snakemake.output  # noqa: F821

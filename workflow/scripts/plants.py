@@ -2,7 +2,7 @@
 import pandas as pd
 
 from replication.config import validate_config
-from replication.readings import MODAL_AXES
+from replication.claims.readings import MODAL_AXES
 from replication.stages import plants
 from replication.tables import write_table
 

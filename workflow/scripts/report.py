@@ -5,9 +5,9 @@ from pathlib import Path
 import pandas as pd
 
 from replication.config import validate_config
-from replication.readings import ALL_AXES
-from replication.registry import load_registry
-from replication.report import build_context, git_commit, render_report, rule_times, stage_tables
+from replication.claims.readings import ALL_AXES
+from replication.claims.registry import load_registry
+from replication.report.page import build_context, git_commit, render_report, rule_times, stage_tables
 from replication.tables import read_table
 
 inp, out, p = snakemake.input, snakemake.output, snakemake.params  # noqa: F821

@@ -2,7 +2,7 @@
 import pandas as pd
 
 from replication.config import validate_config
-from replication.readings import PLANT_AXES
+from replication.claims.readings import PLANT_AXES
 from replication.stages import uncertainty
 from replication.tables import write_table
 

@@ -18,7 +18,7 @@ Both give a square 2 x 2 loop u = K e, e = r - y, y = G_loop u.
 import control
 import numpy as np
 
-from .plant import plant_ss
+from ..model.plant import plant_ss
 
 LOOP_OPTIONS = ("literal", "physical")
 

@@ -16,9 +16,9 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from .claims import literal_rows, status_counts
-from .compare import STATUSES
-from .readings import AXES, ALL_AXES, ANY, baseline, literal_mask, option_text
+from ..claims.evaluate import literal_rows, status_counts
+from ..claims.compare import STATUSES
+from ..claims.readings import AXES, ALL_AXES, ANY, baseline, literal_mask, option_text
 
 TEMPLATE_DIR = Path(__file__).with_name("templates")
 PACKAGES = ("numpy", "scipy", "control", "slycot", "matplotlib", "pandas", "jinja2", "snakemake")
@@ -161,7 +161,7 @@ def rule_times(benchmark_dir):
 
 
 def _box(config, registry):
-    from .stages.paper import uncertainty_box
+    from ..stages.paper import uncertainty_box
     return uncertainty_box(config, registry)
 
 

@@ -8,7 +8,7 @@ reading chooses between the printed values and the derived ones.
 
 from dataclasses import dataclass
 
-from .errors import ParameterError, require_positive
+from ..errors import ParameterError, require_positive
 
 BEAM_DATA_OPTIONS = ("printed", "derived")
 

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from .plant import PlantParameters
+from ..model.plant import PlantParameters
 
 
 def draw_plants(nominal, box, n, seed, chunk, n_chunks):

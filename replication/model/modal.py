@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq
 
-from .errors import ParameterError, require_positive
+from ..errors import ParameterError, require_positive
 
 LAMBDA_OPTIONS = ("exact", "printed")
 NORMALISATION_OPTIONS = ("closed_form", "renormalised")
@@ -239,7 +239,7 @@ def modal_model(E, I, rho, length, J_tot, m_p, n_modes=2, lambdas="exact",
     if lambdas == "exact":
         lam = cantilever_lambdas(n_modes)
     else:
-        from .registry import printed_lambdas  # the paper's 1.88, 4.69, 7.85 live there
+        from ..claims.registry import printed_lambdas  # the paper's 1.88, 4.69, 7.85 live there
         printed = printed_lambdas()
         if not 1 <= n_modes <= len(printed):
             raise ParameterError(

@@ -16,7 +16,7 @@ from itertools import product
 import control
 import numpy as np
 
-from .errors import ParameterError
+from ..errors import ParameterError
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from .plant import plant_tf
+from ..model.plant import plant_tf
 
 
 def _controller(poles, zeros, notch=None):

@@ -13,7 +13,7 @@ the minus signs leave mu unchanged.
 import control
 import numpy as np
 
-from .robust.lti import ssdata
+from ..robust.lti import ssdata
 
 
 def _diag_weight(W, n):

@@ -12,9 +12,9 @@ from pathlib import Path
 
 import yaml
 
-from .errors import RegistryError
+from ..errors import RegistryError
 
-REGISTRY_PATH = Path(__file__).with_name("registry.yaml")
+REGISTRY_PATH = Path(__file__).resolve().parent.parent / "registry.yaml"
 
 KINDS = ("value", "bound", "inequality", "qualitative", "input")
 RULES = ("digits", "category", "holds", "at_most", "below", "input")

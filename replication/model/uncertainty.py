@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import ParameterError
+from ..errors import ParameterError
 from .plant import freqresp, freqresp_many, polynomial_matrix, poles
 
 RELATIVE_ERROR_FORMS = ("elementwise", "sigma")

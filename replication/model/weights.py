@@ -7,7 +7,7 @@ this module only builds the transfer functions.
 import control
 import numpy as np
 
-from .errors import ParameterError, require_positive
+from ..errors import ParameterError, require_positive
 
 
 def multiplicative_weight(gain, zero, pole, power):

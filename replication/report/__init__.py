@@ -1,0 +1,1 @@
+"""The HTML report, the replicated figures and the figure regression baseline."""
