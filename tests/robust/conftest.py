@@ -5,13 +5,15 @@ import control
 import numpy as np
 import pytest
 
-CASES = Path(__file__).resolve().parents[3] / "shared" / "reference-cases"
+#: Reference cases vendored into the repository (provenance in tests/data/README.md).
+CASES = Path(__file__).resolve().parent.parent / "data" / "reference-cases"
 
 
 def case(name):
+    """The vendored reference case ``name``; a missing file is a failure, not a skip."""
     path = CASES / f"{name}.json"
-    if not path.exists():
-        pytest.skip(f"shared reference case {name} not present")
+    if not path.is_file():
+        raise FileNotFoundError(f"vendored reference case {path} is missing (see tests/data/README.md)")
     return json.loads(path.read_text())
 
 

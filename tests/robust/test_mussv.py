@@ -1,8 +1,5 @@
 """mussv against closed forms, invariants and published cases."""
 
-import json
-from pathlib import Path
-
 import numpy as np
 import pytest
 import slycot
@@ -11,7 +8,7 @@ from hypothesis import strategies as st
 
 from replication.robust import mussv
 
-CASES = Path(__file__).resolve().parents[3] / "shared" / "reference-cases"
+from .conftest import case
 
 
 def rand(rng, n, m=None):
@@ -38,20 +35,19 @@ def test_scalars():
 
 def test_sp_example_8_5():
     """Skogestad and Postlethwaite, Example 8.5: sqrt(10) full, 3 diagonal."""
-    d = json.loads((CASES / "mu_sp_ex8_5.json").read_text()) if (CASES / "mu_sp_ex8_5.json").exists() else None
-    M = np.array([[2, 2], [-1, -1]], dtype=complex)
+    d = case("mu_sp_ex8_5")
+    M = np.array(d["inputs"]["M"]["re"]) + 1j * np.array(d["inputs"]["M"]["im"])
+    np.testing.assert_array_equal(M, [[2, 2], [-1, -1]])
     full, diag = mussv(M, [[2, 2]]), mussv(M, [[1, 1], [1, 1]])
     assert full.upper == pytest.approx(np.sqrt(10), rel=1e-12)
     assert diag.upper == pytest.approx(3.0, rel=1e-10) and diag.lower == pytest.approx(3.0, rel=1e-8)
-    if d:
-        assert diag.upper == pytest.approx(d["expected"]["diagonal"]["exact"], rel=d["tolerance"]["rtol"])
+    # the book's printed 4 digits
+    assert full.upper == pytest.approx(d["expected"]["full_block"]["mu"], rel=d["tolerance"]["rtol"])
+    assert diag.upper == pytest.approx(d["expected"]["diagonal"]["mu"], rel=d["tolerance"]["rtol"])
 
 
 def test_slicot_ab13md_example():
-    path = CASES / "mu_slicot_ab13md_example.json"
-    if not path.exists():
-        pytest.skip("shared reference case not present")
-    d = json.loads(path.read_text())
+    d = case("mu_slicot_ab13md_example")
     Z = np.array(d["inputs"]["Z"]["re"]) + 1j * np.array(d["inputs"]["Z"]["im"])
     blk = [[-1, 0], [-1, 0], [2, 2], [1, 1], [1, 1]]          # nblock 1 1 2 1 1, itype 1 1 2 2 2
     expected = d["expected"]["bound"]
