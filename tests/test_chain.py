@@ -10,7 +10,7 @@ from replication.model.plant import PlantParameters, physical_plant, plant_tf
 from replication.claims.registry import entry
 from replication.robust import freqresp, mussv
 from replication.analysis.rootlocus import root_locus
-from replication.stages.mu import closed_loop_frequency_data, n_matrix, weight_limit
+from replication.analysis.frequency import closed_loop_frequency_data, n_matrix, weight_limit
 from replication.model.weights import multiplicative_weight, performance_weight_coefficients
 
 from .conftest import PAPER

@@ -6,6 +6,13 @@ import control
 import numpy as np
 import scipy.linalg
 
+from ..model.plant import stability_class
+from .loops import closed_loop_maps, closed_loop_poles
+
+#: Simulation horizon [s] and number of samples of the step responses.
+HORIZON = 20.0
+N_STEPS = 2001
+
 
 @dataclass(frozen=True)
 class StepMetrics:
@@ -84,3 +91,32 @@ def decays(t, y, tail=0.2, ratio=0.02):
         return bool(np.all(np.isfinite(y)))
     k = int(len(t) * (1 - tail))
     return bool(y[k:].max() <= ratio * y.max())
+
+
+def responses(G_loop, K, theta_d, t):
+    """Step r = [theta_d, 0] of the physical loop u = K (r - y), y = G_loop u (Figs. 11, 12, 14).
+
+    Parameters
+    ----------
+    G_loop : control.LTI
+        The physical loop plant (outputs theta [rad], y(l) [m]; two inputs summed to tau).
+    K : control.LTI
+        2 x 2 controller.
+    theta_d : float
+        Angle step [rad].
+    t : numpy.ndarray
+        Uniform time grid [s].
+
+    Returns
+    -------
+    (stable, theta, y_tip, tau)
+        ``stable`` from the closed-loop poles; theta [rad], y(l) [m] and tau = u_1 + u_2 [N m]
+        on ``t``.
+    """
+    maps = closed_loop_maps(G_loop, K)
+    stable = stability_class(closed_loop_poles(G_loop, K)) == "stable"
+    u = np.vstack([np.full_like(t, theta_d), np.zeros_like(t)])
+    with np.errstate(all="ignore"):
+        y = simulate(maps["T"], t, u)
+        tau = np.sum(simulate(maps["KS"], t, u), axis=0)
+    return stable, y[0], y[1], tau

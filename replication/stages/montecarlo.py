@@ -4,14 +4,14 @@ over plants drawn from the box of Eq. 37 (scatter: one chunk per job; gather: su
 import numpy as np
 import pandas as pd
 
+from ..analysis.frequency import closed_loop_frequency_data
 from ..analysis.loops import closed_loop_poles, loop_plant
 from ..analysis.montecarlo import draw_plants
+from ..analysis.timeresp import responses
 from ..model.plant import stability_class
 from ..claims.readings import MODAL_AXES, baseline
 from ..claims.registry import entry
 from .chain import arm_geometry, nominal, published_controllers, weights
-from .mu import closed_loop_frequency_data
-from .timeresp import responses
 from . import paper
 
 COLUMNS = ["index", "controller", "loop", "stable", "max_real_pole", "peak_WpS", "peak_torque"]

@@ -5,42 +5,15 @@ limit that S + T = I puts on the printed weights."""
 import numpy as np
 import pandas as pd
 
+from ..analysis.frequency import closed_loop_frequency_data, mu_grid, n_matrix, weight_limit
 from ..analysis.loops import closed_loop_poles, loop_plant
 from ..model.plant import stability_class
 from ..claims.readings import axis_values, downstream_plant_readings, is_literal
-from ..robust import freqresp, mussv
+from ..robust import mussv
 from ..tables import quantities_frame, quantity_row
 from .chain import arm_geometry, nominal, published_controllers, weights
 
 DELTA_BLK = {"full": [[2, 2]], "diagonal": [[1, 1], [1, 1]]}
-
-
-def mu_grid(config, poles):
-    """Log grid refined around lightly damped closed-loop poles (where peaks are sharp)."""
-    g = config["mu_grid"]
-    w = [np.logspace(np.log10(g["w_min"]), np.log10(g["w_max"]), g["n_points"])]
-    for p in np.asarray(poles):
-        if p.imag > 0 and g["w_min"] < p.imag < g["w_max"]:
-            width = max(abs(p.real), 1e-9 * p.imag)
-            w.append(p.imag + width * np.array([-8, -3, -1, -0.3, 0, 0.3, 1, 3, 8]))
-    w = np.concatenate(w)
-    return np.unique(w[w > 0])
-
-
-def weight_limit(Wm, Wp, omega):
-    """Where S + T = I forbids ||W_p S|| <= 1 and ||W_m T|| <= 1 together, for any controller.
-
-    From 1 <= sigma-bar(S) + sigma-bar(T): max(|W_p| sigma-bar(S), |W_m| sigma-bar(T)) >=
-    |W_p| |W_m| / (|W_p| + |W_m|), which exceeds 1 where 1/|W_p| + 1/|W_m| < 1.
-
-    Returns
-    -------
-    numpy.ndarray
-        The frequency-wise lower bound |W_p| |W_m| / (|W_p| + |W_m|).
-    """
-    a = np.abs(freqresp(Wp, omega)[0, 0])
-    b = np.abs(freqresp(Wm, omega)[0, 0])
-    return a * b / (a + b)
 
 
 def _bands(omega, mask):
@@ -52,27 +25,6 @@ def _bands(omega, mask):
             out.append((omega[start], omega[k if m else k - 1]))
             start = None
     return out
-
-
-def closed_loop_frequency_data(G, K, Wm, Wp, Wu, omega):
-    """S, T, T_1, K S, S G and the weights on ``omega`` (frequency first)."""
-    Gf = np.moveaxis(freqresp(G, omega), -1, 0)
-    Kf = np.moveaxis(freqresp(K, omega), -1, 0)
-    I = np.eye(Gf.shape[1])
-    S = np.linalg.inv(I + Gf @ Kf)
-    T = Gf @ Kf @ S
-    T1 = Kf @ Gf @ np.linalg.inv(I + Kf @ Gf)
-    wm = freqresp(Wm, omega)[0, 0][:, None, None]
-    wp = freqresp(Wp, omega)[0, 0][:, None, None]
-    return {"S": S, "T": T, "T1": T1, "KS": Kf @ S, "SG": S @ Gf, "wm": wm, "wp": wp, "wu": Wu}
-
-
-def n_matrix(d, n12):
-    """N of Eq. 28, (4, 4, F): [[W_m T_1, W_u K S or W_m K S], [W_p S G, W_p S]]."""
-    N12 = (d["wu"] if n12 == "eq28" else d["wm"]) * d["KS"]
-    top = np.concatenate([d["wm"] * d["T1"], N12], axis=2)
-    bottom = np.concatenate([d["wp"] * d["SG"], d["wp"] * d["S"]], axis=2)
-    return np.moveaxis(np.concatenate([top, bottom], axis=1), 0, -1)
 
 
 def _sig(A):

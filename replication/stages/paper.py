@@ -49,3 +49,24 @@ def printed_plant(zeta=0.0, registry=None):
 def weight_parameters(entry_id, registry=None):
     """The ``parameters`` of a printed formula (Eq. 38, Eq. 39)."""
     return dict(entry(entry_id, registry).parameters)
+
+
+#: "Zero steady-state error" is taken as |e| <= 1 % of theta_d (a stated choice).
+SS_ERROR_FRACTION = 0.01
+
+
+def spec(registry=None):
+    """The spec of Sec. 4.2 (Eq. 39) from the registry.
+
+    Returns
+    -------
+    dict
+        ``overshoot`` bound [%], ``rise_time_printed`` [s], ``rise_time`` ("about" the printed
+        value: the printed value times 1 + the entry's tolerance) [s], and
+        ``ss_error_fraction`` (|e_ss| allowed, as a fraction of theta_d).
+    """
+    rise = entry("spec.rise_time", registry)
+    return {"overshoot": parse_number(entry("spec.overshoot", registry).published),
+            "rise_time_printed": parse_number(rise.published),
+            "rise_time": parse_number(rise.published) * (1 + rise.tolerance),
+            "ss_error_fraction": SS_ERROR_FRACTION}

@@ -10,9 +10,9 @@ from ..analysis.pid import pid_loop, total_variation_excess, tune_pid
 from ..claims.readings import axis_values, downstream_plant_readings, is_literal
 from ..claims.registry import entry
 from ..tables import quantities_frame, quantity_row
-from ..analysis.timeresp import simulate
+from ..analysis.timeresp import HORIZON, N_STEPS, responses, simulate
 from .chain import arm_geometry, nominal, published_controllers
-from .timeresp import HORIZON, N_STEPS, responses, spec
+from . import paper
 
 
 CURVE_COLUMNS = ["t", "theta_pid", "tip_pid", "tau_pid", "theta_robust", "tip_robust", "tau_robust"]
@@ -29,7 +29,7 @@ def compute(config, parameters, coefficients, registry=None):
     Kh = published_controllers(registry)["eq44"]
     theta_d = np.deg2rad(float(entry("fig11.step_input", registry).published))
     t = np.linspace(0.0, HORIZON, N_STEPS)
-    sp = spec(registry)
+    sp = paper.spec(registry)
     rd = config["readings"]
     rows, gains, curves = [], [], []
     for pr in downstream_plant_readings(rd):

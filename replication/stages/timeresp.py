@@ -11,44 +11,17 @@ import numpy as np
 import pandas as pd
 
 from ..claims.compare import UNDEFINED
-from ..analysis.loops import closed_loop_maps, closed_loop_poles, loop_plant
-from ..model.plant import stability_class
+from ..analysis.loops import closed_loop_poles, loop_plant
 from ..claims.readings import downstream_plant_readings, is_literal
-from ..claims.registry import entry, parse_number
+from ..claims.registry import entry
 from ..tables import quantities_frame, quantity_row
-from ..analysis.timeresp import decays, simulate, step_metrics
+from ..analysis.timeresp import HORIZON, N_STEPS, decays, responses, step_metrics
 from . import paper
 from .chain import arm_geometry, nominal, perturbed, published_controllers
-
-HORIZON = 20.0   # s
-N_STEPS = 2001
-#: "Zero steady-state error" is taken as |e| <= 1 % of theta_d (a stated choice).
-SS_ERROR_FRACTION = 0.01
-
-
-def spec(registry=None):
-    """The spec of Sec. 4.2 from the registry: overshoot bound, rise time "about" the printed
-    value within the entry's tolerance, and the steady-state error fraction."""
-    rise = entry("spec.rise_time", registry)
-    return {"overshoot": parse_number(entry("spec.overshoot", registry).published),
-            "rise_time_printed": parse_number(rise.published),
-            "rise_time": parse_number(rise.published) * (1 + rise.tolerance),
-            "ss_error_fraction": SS_ERROR_FRACTION}
 
 QUANTITIES = ("overshoot_nominal", "rise_time_nominal", "ss_error_nominal", "settling_time_nominal",
               "peak_torque_nominal", "spec_met_nominal", "spec_met_perturbed", "tip_vibration_suppressed",
               "tip_perturbed_larger", "torque_perturbed_larger", "higher_modes_negligible")
-
-
-def responses(G_loop, K, theta_d, t):
-    """(stable, theta, y_tip, tau) of the physical loop for the step r = [theta_d, 0]."""
-    maps = closed_loop_maps(G_loop, K)
-    stable = stability_class(closed_loop_poles(G_loop, K)) == "stable"
-    u = np.vstack([np.full_like(t, theta_d), np.zeros_like(t)])
-    with np.errstate(all="ignore"):
-        y = simulate(maps["T"], t, u)
-        tau = np.sum(simulate(maps["KS"], t, u), axis=0)
-    return stable, y[0], y[1], tau
 
 
 #: Mode 3 is negligible when it changes theta and y(l) by less than this fraction of their peaks.
@@ -99,7 +72,7 @@ def compute(config, parameters, coefficients, registry=None):
     Ks = published_controllers(registry)
     theta_d = np.deg2rad(float(entry("fig11.step_input", registry).published))
     t = np.linspace(0.0, HORIZON, N_STEPS)
-    sp = spec(registry)
+    sp = paper.spec(registry)
     rd = config["readings"]
     rows, curves = [], []
     hm = None
