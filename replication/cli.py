@@ -1,16 +1,21 @@
-"""The ``replicate`` command.
+"""The ``replicate`` command (argparse subcommands; ``replicate SUBCOMMAND --help`` for each).
 
-    replicate [run] [--configfile FILE] [--config KEY=VALUE ...] [SNAKEMAKE OPTIONS]
+    replicate [run] [--configfile FILE] [--config KEY=VALUE ...] [--cores N] [-n]
+              [--workflow-profile DIR] [-- SNAKEMAKE OPTIONS]
         Validate the configuration, then run the Snakemake workflow (all cores by
-        default; an interrupted run resumes: jobs Snakemake marked incomplete rerun). ``--config`` takes dotted keys (``model.payload_mass=0.3``); any
-        other option (``-n``, ``--forcerun RULE``, ``--cores N`` ...) goes to
-        Snakemake unchanged.
-    replicate diff [A] [B] [--baseline | --update-baseline] [--format text|md|json] [--changed]
+        default; an interrupted run resumes: jobs Snakemake marked incomplete rerun).
+        ``--config`` takes dotted keys (``model.payload_mass=0.3``). Any other
+        Snakemake option goes after ``--`` (``replicate -- --forcerun mu``).
+    replicate diff [A] [B] [--baseline | --update-baseline] [--fail-on any|worse]
+                   [--rtol R] [--format text|md|json] [--changed] [--configfile FILE]
         Compare claims: A defaults to the paper, B to ./results. A and B may be a
         results directory, a claims.csv, a JSON baseline or a git revision (built in
-        a temporary worktree). --baseline compares ./results with
-        tests/baseline/claims.json; --update-baseline rewrites it. Exit 1 when a
-        claim got worse.
+        a temporary worktree of this repository, with --configfile if given).
+        --baseline compares ./results with tests/baseline/claims.json (a regression
+        net, not a truth); --update-baseline rewrites it.
+        Exit 0 when nothing moved, 1 when a status changed or a replicated value
+        moved beyond its printed digits (--fail-on worse: only when a claim got
+        worse), 2 on bad input.
     replicate report [--open]
         Print (or open) the path of report/index.html.
     replicate figures [--baseline DIR] [--update-baseline]
@@ -22,10 +27,12 @@ Bad input exits with status 2 and one line naming the problem, before anything
 is written.
 """
 
+import argparse
 import os
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 import yaml
@@ -34,6 +41,20 @@ from .config import load_config
 from .errors import ConfigError
 
 USAGE = __doc__
+SUBCOMMANDS = ("run", "diff", "report", "figures")
+BASELINE = Path("tests") / "baseline" / "claims.json"
+FIGURE_BASELINE = Path("tests") / "baseline" / "figures" / "fast"
+
+
+class UsageError(ConfigError):
+    """Bad command-line usage (exit status 2, one line)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that raises instead of printing a usage block and exiting."""
+
+    def error(self, message):
+        raise UsageError(f"{self.prog}: {message}")
 
 
 def find_workflow(start=None):
@@ -45,77 +66,122 @@ def find_workflow(start=None):
     raise FileNotFoundError("replicate: no Snakefile in the current directory or beside the package")
 
 
-def _split_args(argv):
-    configfile, overrides, rest = None, {}, []
-    args = list(argv)
-    if args and args[0] == "run":
-        args = args[1:]
-    i = 0
-    while i < len(args):
-        a = args[i]
-        if a in ("--configfile", "--configfiles"):
-            if i + 1 >= len(args):
-                raise ConfigError(f"{a}: expected a file name")
-            configfile, i = args[i + 1], i + 2
-            continue
-        if a.startswith("--configfile="):
-            configfile, i = a.split("=", 1)[1], i + 1
-            continue
-        if a in ("--config", "-C"):
-            i += 1
-            while i < len(args) and not args[i].startswith("-"):
-                if "=" not in args[i]:
-                    raise ConfigError(f"--config: expected KEY=VALUE, got {args[i]!r}")
-                k, v = args[i].split("=", 1)
-                overrides[k] = yaml.safe_load(v)
-                i += 1
-            continue
-        rest.append(a)
-        i += 1
-    return configfile, overrides, rest
+def _key_value(text):
+    if "=" not in text or text.startswith("="):
+        raise argparse.ArgumentTypeError(f"expected KEY=VALUE, got {text!r}")
+    key, value = text.split("=", 1)
+    try:
+        return key, yaml.safe_load(value)
+    except yaml.YAMLError as exc:
+        raise argparse.ArgumentTypeError(f"{key}: value {value!r} is not valid YAML "
+                                         f"({str(exc).splitlines()[0]})") from None
 
 
-BASELINE = Path("tests") / "baseline" / "claims.json"
+def _cores(text):
+    if text == "all":
+        return text
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer or 'all', got {text!r}")
+    return str(n)
 
 
-def _side(spec, workdir):
-    """Resolve a diff side: "paper", a path, or a git revision (built in a temporary worktree)."""
+def _existing_file(text):
+    p = Path(text)
+    if not p.is_file():
+        raise argparse.ArgumentTypeError(f"expected an existing file, got {text!r}")
+    return p
+
+
+def run_parser():
+    ap = _Parser(prog="replicate run", description="Run the replication workflow.")
+    ap.add_argument("--configfile", type=_existing_file, help="config file (default config/config.yaml)")
+    ap.add_argument("--config", "-C", nargs="+", type=_key_value, action="extend", default=[],
+                    metavar="KEY=VALUE", help="dotted-key overrides, e.g. model.payload_mass=0.3")
+    ap.add_argument("--cores", "-c", type=_cores, default="all", help="cores (default all)")
+    ap.add_argument("-n", "--dry-run", action="store_true", help="show what would run")
+    ap.add_argument("--workflow-profile", help="Snakemake workflow profile (e.g. profiles/slurm)")
+    return ap
+
+
+def diff_parser():
+    ap = _Parser(prog="replicate diff", description="Compare claims of two sides.")
+    ap.add_argument("sides", nargs="*", metavar="SIDE", help="paper, results dir, claims.csv, JSON or git revision")
+    group = ap.add_mutually_exclusive_group()
+    group.add_argument("--baseline", action="store_true", help="./results against tests/baseline/claims.json")
+    group.add_argument("--update-baseline", action="store_true", help="rewrite tests/baseline/claims.json")
+    ap.add_argument("--fail-on", choices=("any", "worse"), default="any",
+                    help="exit 1 on any move (default) or only when a claim got worse")
+    ap.add_argument("--rtol", type=float, default=None, help="relative tolerance for values without printed digits")
+    ap.add_argument("--format", choices=("text", "md", "json"), default="text")
+    ap.add_argument("--changed", action="store_true", help="only rows that changed")
+    ap.add_argument("--configfile", type=_existing_file, help="config for building git revisions")
+    return ap
+
+
+def _split_extra(argv):
+    """Arguments before ``--`` and the Snakemake options after it."""
+    if "--" in argv:
+        i = argv.index("--")
+        return argv[:i], argv[i + 1:]
+    return argv, []
+
+
+def _build_revision(spec, repo, configfile):
+    """Claims of git revision ``spec`` built in a temporary worktree (output to a log file)."""
+    from .claims.diff import read_claims
+    rev = subprocess.run(["git", "-C", str(repo), "rev-parse", "--verify", "--quiet", f"{spec}^{{commit}}"],
+                         capture_output=True, text=True)
+    if rev.returncode != 0:
+        raise FileNotFoundError(f"diff: {spec!r} is neither a path nor a git revision of {repo}")
+    sha = rev.stdout.strip()
+    tmp = tempfile.mkdtemp(prefix="replicate-rev-")
+    log = Path(tempfile.gettempdir()) / f"replicate-rev-{sha[:12]}.log"
+    added = subprocess.run(["git", "-C", str(repo), "worktree", "add", "--detach", tmp, sha],
+                           capture_output=True, text=True)
+    if added.returncode != 0:
+        raise FileNotFoundError(f"diff: cannot check out {spec!r}: {added.stderr.strip().splitlines()[-1:]}")
+    try:
+        cmd = [sys.executable, "-m", "replication.cli", "--cores", "all"]
+        if configfile is not None:
+            cmd += ["--configfile", str(Path(configfile).resolve())]
+        t0 = time.perf_counter()
+        with open(log, "w") as fh:
+            status = subprocess.call(cmd, cwd=tmp, stdout=fh, stderr=subprocess.STDOUT,
+                                     env={**os.environ, "PYTHONPATH": tmp})
+        if status != 0:
+            raise ConfigError(f"diff: building revision {spec!r} ({sha[:12]}) failed with exit status {status}; "
+                              f"its log is {log}")
+        print(f"replicate diff: built {spec} ({sha[:12]}) in {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+        return read_claims(Path(tmp) / "results")
+    finally:
+        subprocess.run(["git", "-C", str(repo), "worktree", "remove", "--force", tmp], capture_output=True)
+
+
+def _side(spec, repo, configfile):
+    """A diff side: "paper", a path, or a git revision."""
     from .claims.diff import paper_side, read_claims
     if spec == "paper":
         return paper_side()
     if Path(spec).exists():
         return read_claims(spec)
-    rev = subprocess.run(["git", "-C", str(workdir), "rev-parse", "--verify", "--quiet", f"{spec}^{{commit}}"],
-                         capture_output=True, text=True)
-    if rev.returncode != 0:
-        raise FileNotFoundError(f"diff: {spec!r} is neither a path nor a git revision")
-    tmp = tempfile.mkdtemp(prefix="replicate-rev-")
-    subprocess.run(["git", "-C", str(workdir), "worktree", "add", "--detach", tmp, rev.stdout.strip()],
-                   check=True, capture_output=True)
-    try:
-        subprocess.run([sys.executable, "-m", "replication.cli", "--cores", "all"], cwd=tmp, check=True,
-                       env={**os.environ, "PYTHONPATH": tmp})
-        return read_claims(Path(tmp) / "results")
-    finally:
-        subprocess.run(["git", "-C", str(workdir), "worktree", "remove", "--force", tmp], capture_output=True)
+    return _build_revision(spec, repo, configfile)
 
 
 def diff_main(args, workdir):
     """``replicate diff``; returns the exit status."""
-    import argparse
-
-    from .claims.diff import diff_claims, read_claims, render, write_baseline
-    ap = argparse.ArgumentParser(prog="replicate diff", add_help=True)
-    ap.add_argument("sides", nargs="*")
-    ap.add_argument("--baseline", action="store_true")
-    ap.add_argument("--update-baseline", action="store_true")
-    ap.add_argument("--format", default="text")
-    ap.add_argument("--changed", action="store_true", help="only rows that changed")
-    ns = ap.parse_args(args)
-    if ns.format not in ("text", "md", "json"):
-        raise ConfigError(f"--format: expected text, md or json, got {ns.format!r}")
+    from .claims.diff import DEFAULT_RTOL, diff_claims, read_claims, render, write_baseline
+    ns = diff_parser().parse_args(args)
     if len(ns.sides) > 2:
-        raise ConfigError(f"diff: expected at most two sides (A B), got {len(ns.sides)}")
+        raise UsageError(f"replicate diff: expected at most two sides (A B), got {len(ns.sides)}")
+    if (ns.baseline or ns.update_baseline) and ns.sides:
+        raise UsageError("replicate diff: --baseline and --update-baseline take no sides")
+    rtol = DEFAULT_RTOL if ns.rtol is None else ns.rtol
+    if not 0 <= rtol < 1:
+        raise UsageError(f"replicate diff: --rtol: expected a number in [0, 1), got {rtol!r}")
     current = workdir / "results"
     if ns.update_baseline:
         write_baseline(read_claims(current), workdir / BASELINE)
@@ -125,85 +191,102 @@ def diff_main(args, workdir):
         a, b = read_claims(workdir / BASELINE), read_claims(current)
     else:
         sides = (["paper"] + ns.sides) if len(ns.sides) < 2 else ns.sides
-        a = _side(sides[0], workdir)
-        b = _side(sides[1], workdir) if len(sides) > 1 else read_claims(current)
-    result = diff_claims(a, b)
+        if len(sides) == 2 and sides[0] == sides[1] == "paper":
+            raise UsageError("replicate diff: both sides are the paper; give a run to compare it with")
+        repo = find_workflow()
+        a = _side(sides[0], repo, ns.configfile)
+        b = _side(sides[1], repo, ns.configfile) if len(sides) > 1 else read_claims(current)
+    result = diff_claims(a, b, rtol=rtol)
     sys.stdout.write(render(result, ns.format, only_changed=ns.changed))
-    return result.exit_code
+    return result.exit_code(ns.fail_on)
+
+
+def figures_main(args, workdir):
+    """``replicate figures``; returns the exit status."""
+    from .report.figure_baseline import check_figures, update_baseline
+    ap = _Parser(prog="replicate figures", description="Compare figures/ with a baseline.")
+    ap.add_argument("--baseline", type=Path, default=workdir / FIGURE_BASELINE, metavar="DIR")
+    ap.add_argument("--update-baseline", action="store_true")
+    ns = ap.parse_args(args)
+    if not any((workdir / "figures").glob("*.png")):
+        raise UsageError(f"replicate figures: no figures in {workdir / 'figures'}; run `replicate` first")
+    if ns.update_baseline:
+        entry = update_baseline(workdir / "figures", ns.baseline)
+        print(f"wrote {len(entry)} figures and their hashes to {ns.baseline}")
+        return 0
+    if not ns.baseline.is_dir() or not any(ns.baseline.glob("*.png")):
+        raise UsageError(f"replicate figures: --baseline: expected a folder of baseline figures, got {str(ns.baseline)!r}")
+    checks = check_figures(workdir / "figures", ns.baseline, workdir / "artifacts" / "figure-diffs")
+    for c in checks:
+        print(f"{c.name:24s} {c.outcome:10s} {c.detail}")
+    return 0 if all(c.ok for c in checks) else 1
+
+
+def report_main(args, workdir):
+    """``replicate report``; returns the exit status."""
+    ap = _Parser(prog="replicate report", description="Print or open the report's path.")
+    ap.add_argument("--open", action="store_true")
+    ns = ap.parse_args(args)
+    report = workdir / "report" / "index.html"
+    if not report.is_file():
+        raise UsageError(f"replicate report: no report at {report}; run `replicate` first")
+    if ns.open:
+        import webbrowser
+        webbrowser.open(report.as_uri())
+    print(report)
+    return 0
+
+
+def run_main(args, workdir):
+    """``replicate [run]``: validate the configuration, then run Snakemake; returns its status."""
+    own, extra = _split_extra(args)
+    ns = run_parser().parse_args(own)
+    base = find_workflow()
+    configfile = ns.configfile
+    if configfile is None:
+        default = workdir / "config" / "config.yaml"
+        configfile = default if default.is_file() else base / "config" / "config.yaml"
+    config = load_config(configfile, dict(ns.config))
+    snake = ["--cores", ns.cores]
+    if ns.dry_run:
+        snake.append("--dry-run")
+    if ns.workflow_profile:
+        snake += ["--workflow-profile", ns.workflow_profile]
+    # An interrupted run leaves Snakemake's incomplete markers; tables are written
+    # atomically, so rerunning those jobs is always safe: resume without asking.
+    if "--rerun-incomplete" not in extra and "--ri" not in extra:
+        snake.append("--rerun-incomplete")
+    with tempfile.TemporaryDirectory(prefix="replicate-") as tmp:
+        cfg_path = Path(tmp) / "config.yaml"
+        cfg_path.write_text(yaml.safe_dump(config, sort_keys=True))
+        cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(base / "Snakefile"),
+               "--directory", str(workdir), "--configfile", str(cfg_path)] + snake + extra
+        status = subprocess.call(cmd)
+    report = workdir / "report" / "index.html"
+    if status == 0 and not ns.dry_run and report.is_file():
+        print(f"Report: {report}")
+    return status
 
 
 def main(argv=None):
     """Entry point of ``replicate``; returns the process exit status."""
-    argv = sys.argv[1:] if argv is None else argv
+    argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] in ("-h", "--help", "help"):
         print(USAGE.strip())
         return 0
-    if argv and argv[0] == "diff":
-        try:
-            return diff_main(argv[1:], Path(os.getcwd()))
-        except (ConfigError, FileNotFoundError, ValueError) as exc:
-            print(f"replicate: {exc}", file=sys.stderr)
+    command = "run"
+    if argv and not argv[0].startswith("-"):
+        command = argv.pop(0)
+        if command not in SUBCOMMANDS:
+            print(f"replicate: unknown subcommand {command!r}; expected one of {', '.join(SUBCOMMANDS)}",
+                  file=sys.stderr)
             return 2
-    if argv and argv[0] == "figures":
-        from .report.figure_baseline import check_figures, update_baseline
-        wd = Path(os.getcwd())
-        base = wd / "tests" / "baseline" / "figures" / "fast"
-        if "--baseline" in argv[1:]:
-            i = argv.index("--baseline")
-            if i + 1 >= len(argv):
-                print("replicate: --baseline: expected a directory", file=sys.stderr)
-                return 2
-            base = Path(argv[i + 1])
-        if not any((wd / "figures").glob("*.png")):
-            print(f"replicate: no figures in {wd / 'figures'}; run `replicate` first", file=sys.stderr)
-            return 2
-        if "--update-baseline" in argv[1:]:
-            entry = update_baseline(wd / "figures", base)
-            print(f"wrote {len(entry)} figures and their hashes to {base}")
-            return 0
-        checks = check_figures(wd / "figures", base, wd / "artifacts" / "figure-diffs")
-        for c in checks:
-            print(f"{c.name:24s} {c.outcome:10s} {c.detail}")
-        return 0 if all(c.ok for c in checks) else 1
-    if argv and argv[0] == "report":
-        report = Path(os.getcwd()) / "report" / "index.html"
-        if not report.is_file():
-            print(f"replicate: no report at {report}; run `replicate` first", file=sys.stderr)
-            return 2
-        if "--open" in argv[1:]:
-            import webbrowser
-            webbrowser.open(report.as_uri())
-        print(report)
-        return 0
+    handler = {"run": run_main, "diff": diff_main, "report": report_main, "figures": figures_main}[command]
     try:
-        workdir = Path(os.getcwd())
-        base = find_workflow()
-        configfile, overrides, rest = _split_args(argv)
-        if configfile is None:
-            default = workdir / "config" / "config.yaml"
-            configfile = default if default.is_file() else base / "config" / "config.yaml"
-        config = load_config(configfile, overrides)
-    except (ConfigError, FileNotFoundError) as exc:
+        return handler(argv, Path(os.getcwd()))
+    except (ConfigError, FileNotFoundError, ValueError) as exc:
         print(f"replicate: {exc}", file=sys.stderr)
         return 2
-    if not any(a in ("--cores", "-c", "-j", "--jobs") or a.startswith(("--cores=", "--jobs="))
-               for a in rest):
-        rest = ["--cores", "all"] + rest
-    # An interrupted run leaves Snakemake's incomplete markers; tables are written
-    # atomically, so rerunning those jobs is always safe: resume without asking.
-    if "--rerun-incomplete" not in rest and "--ri" not in rest:
-        rest = ["--rerun-incomplete"] + rest
-    with tempfile.TemporaryDirectory(prefix="replicate-") as tmp:
-        cfg_path = Path(tmp) / "config.yaml"
-        cfg_path.write_text(yaml.safe_dump(config, sort_keys=False))
-        cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(base / "Snakefile"),
-               "--directory", str(workdir), "--configfile", str(cfg_path)] + rest
-        status = subprocess.call(cmd)
-    dry = any(a in ("-n", "--dry-run", "--dryrun") for a in rest)
-    report = workdir / "report" / "index.html"
-    if status == 0 and not dry and report.is_file():
-        print(f"Report: {report}")
-    return status
 
 
 if __name__ == "__main__":

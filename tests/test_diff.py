@@ -9,7 +9,8 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from replication.claims.diff import BASELINE_COLUMNS, diff_claims, paper_side, read_claims, render, write_baseline
+from replication.claims.diff import (BASELINE_COLUMNS, diff_claims, paper_side, read_claims, render,
+                                     value_moved, write_baseline)
 
 REPO = Path(__file__).resolve().parent.parent
 
@@ -33,15 +34,56 @@ def test_worse_better_and_absent():
     assert status["x.b"] == "contradicted -> reproduced (better)"
     assert status["x.c"] == "reproduced -> absent (worse)"
     assert status["x.d"].endswith("(new)")
-    assert r.worse == 2 and r.exit_code == 1
-    assert diff_claims(A, A).exit_code == 0 and diff_claims(A, A).changed == 0
+    assert r.worse == 2 and r.changed == 4
+    assert r.exit_code("worse") == 1 and r.exit_code("any") == 1
+    same = diff_claims(A, A)
+    assert same.exit_code() == 0 and same.changed == 0 and same.moved == 0
+
+
+def test_a_better_status_fails_the_strict_gate_but_not_fail_on_worse():
+    B = A.copy()
+    B.loc[1, ["replicated", "status"]] = ["0.5", "reproduced"]      # contradicted -> reproduced
+    r = diff_claims(A, B)
+    assert r.worse == 0 and r.changed == 1
+    assert r.exit_code("any") == 1 and r.exit_code("worse") == 0
+
+
+@pytest.mark.parametrize("published, rule, a, b, moved", [
+    # digits claims move at half a unit of the last printed digit (1.15: 0.005)
+    ("1.15", "digits", "1.1487", "1.1490", False),
+    ("1.15", "digits", "1.1487", "1.1536", False),      # 0.0049 < 0.005
+    ("1.15", "digits", "1.1487", "1.1537", True),       # 0.0050
+    ("104.1", "digits", "104.078", "104.131", True),    # 0.053 >= 0.05
+    ("104.1", "digits", "104.078", "104.120", False),
+    # values without printed digits: relative tolerance 1e-3
+    ("1", "at_most", "5.96e+04", "5.964e+04", False),    # 6.7e-4
+    ("1", "at_most", "5.96e+04", "5.97e+04", True),      # 1.7e-3
+    ("210 × 10^9", "digits", "2.1e11", "2.1001e11", False),
+    ("not given", None, "0.297542", "0.297900", True),
+    ("1", "at_most", "inf", "inf", False),
+    ("1", "at_most", "inf", "1e300", True),
+    ("holds", "holds", "holds", "fails", True),
+    ("stable", "category", "stable", "stable", False),
+])
+def test_value_moved_rule(published, rule, a, b, moved):
+    assert value_moved(a, b, published, rule) is moved
+    assert value_moved(b, a, published, rule) is moved           # symmetric
+
+
+def test_a_moved_value_with_the_same_status_fails_the_strict_gate():
+    B = A.copy()
+    B.loc[1, "replicated"] = "3.3"                                # contradicted either way; 3.2 -> 3.3
+    r = diff_claims(A, B, registry=[])                            # rule unknown: relative tolerance
+    assert r.changed == 0 and r.moved == 1 and "(moved)" in r.table.loc[1, "status"]
+    assert r.exit_code() == 1 and r.exit_code("worse") == 0
+    assert diff_claims(A, B, rtol=0.05, registry=[]).exit_code() == 0   # 3 % is inside 5 %
 
 
 def test_formats():
     r = diff_claims(A, A)
     assert render(r, "md").startswith("| id | location | reading | A | B | change | status |")
     assert json.loads(render(r, "json"))["worse"] == 0
-    assert "0 worse, 0 changed" in render(r, "text")
+    assert "0 worse, 0 changed status, 0 moved value" in render(r, "text")
     with pytest.raises(ValueError, match="format"):
         render(r, "html")
 
@@ -50,15 +92,26 @@ def test_paper_side_lists_every_claim_and_never_fails():
     p = paper_side()
     assert len(p) >= 40 and (p["status"] == "published").all()
     r = diff_claims(p, A)
-    assert r.exit_code == 0 and len(r.table) == len(A)
+    assert r.exit_code() == 0 and len(r.table) == len(A)
 
 
 def test_baseline_round_trip(tmp_path):
     write_baseline(A, tmp_path / "b.json")
     back = read_claims(tmp_path / "b.json")
-    assert diff_claims(back, A).changed == 0
+    assert diff_claims(back, A).changed == 0 and diff_claims(back, A).moved == 0
     with pytest.raises(FileNotFoundError):
         read_claims(tmp_path / "nothing")
+
+
+def _diff(cwd, *args):
+    return subprocess.run([sys.executable, "-m", "replication.cli", "diff", *args], cwd=cwd,
+                          capture_output=True, text=True, timeout=1200)
+
+
+def _one_line(stderr):
+    lines = [line for line in stderr.splitlines() if line.strip()]
+    assert len(lines) == 1, stderr
+    return lines[0]
 
 
 def test_cli_exit_codes(tmp_path):
@@ -66,18 +119,67 @@ def test_cli_exit_codes(tmp_path):
     B = A.copy()
     B.loc[0, "status"] = "discrepant"
     write_baseline(B, tmp_path / "b.json")
-    run = lambda *a: subprocess.run([sys.executable, "-m", "replication.cli", "diff", *a], cwd=tmp_path,
-                                    capture_output=True, text=True)
-    assert run("a.json", "a.json").returncode == 0
-    worse = run("a.json", "b.json", "--format", "md")
+    C = A.copy()
+    C.loc[1, ["replicated", "status"]] = ["0.5", "reproduced"]
+    write_baseline(C, tmp_path / "c.json")
+    assert _diff(tmp_path, "a.json", "a.json").returncode == 0
+    worse = _diff(tmp_path, "a.json", "b.json", "--format", "md")
     assert worse.returncode == 1 and "(worse)" in worse.stdout
-    bad = run("a.json", "b.json", "--format", "html")
-    assert bad.returncode == 2 and "format" in bad.stderr
+    better = _diff(tmp_path, "a.json", "c.json")
+    assert better.returncode == 1 and "(better)" in better.stdout
+    assert _diff(tmp_path, "a.json", "c.json", "--fail-on", "worse").returncode == 0
+    assert _diff(tmp_path, "a.json", "b.json", "--fail-on", "worse").returncode == 1
+    js = _diff(tmp_path, "a.json", "b.json", "--format", "json")
+    assert json.loads(js.stdout)["worse"] == 1
+
+
+@pytest.mark.parametrize("args, needle", [
+    (("a.json", "b.json", "--format", "html"), "--format"),
+    (("a.json", "missing.json"), "missing.json"),
+    (("a.json", "broken.json"), "broken.json"),
+    (("a.json", "no-such-revision-xyz"), "no-such-revision-xyz"),
+    (("paper", "paper"), "paper"),
+    (("paper",), "paper"),
+    (("a.json", "a.json", "a.json"), "at most two"),
+    (("a.json", "a.json", "--fail-on", "better"), "--fail-on"),
+    (("--baseline", "a.json"), "--baseline"),
+    (("a.json", "a.json", "--bogus"), "--bogus"),
+])
+def test_cli_bad_input_exits_2_with_one_line(tmp_path, args, needle):
+    write_baseline(A, tmp_path / "a.json")
+    write_baseline(A, tmp_path / "b.json")
+    (tmp_path / "broken.json").write_text('[{"id": "x.a", ')
+    r = _diff(tmp_path, *args)
+    assert r.returncode == 2, (r.stdout, r.stderr)
+    assert needle in _one_line(r.stderr) and r.stdout == ""
+
+
+@pytest.mark.slow
+def test_diff_against_a_git_revision_builds_it_in_a_worktree(fast_run):
+    """`replicate diff HEAD` builds HEAD in a temporary worktree (fast configuration) and finds
+    nothing moved against a run of the same code; its build output never reaches stdout."""
+    tmp, cfg, _, _, run = fast_run
+    assert run.returncode == 0
+    dirty = subprocess.run(["git", "-C", str(REPO), "status", "--porcelain", "--", "replication", "workflow",
+                            "Snakefile", "config"], capture_output=True, text=True)
+    if dirty.returncode != 0:
+        pytest.skip("not a git checkout")
+    if dirty.stdout.strip():
+        pytest.skip("uncommitted changes in the workflow or package: HEAD is not the code under test")
+    worktrees = subprocess.run(["git", "-C", str(REPO), "worktree", "list"], capture_output=True, text=True).stdout
+    d = _diff(tmp, "HEAD", str(tmp / "results"), "--configfile", str(cfg), "--format", "json")
+    assert d.returncode == 0, d.stdout[-3000:] + d.stderr[-2000:]
+    out = json.loads(d.stdout)                                   # valid JSON: the build log went elsewhere
+    assert out["changed"] == 0 and out["moved"] == 0 and len(out["rows"]) == len(read_claims(tmp / "results"))
+    assert "built HEAD" in d.stderr
+    after = subprocess.run(["git", "-C", str(REPO), "worktree", "list"], capture_output=True, text=True).stdout
+    assert after == worktrees                                    # the temporary worktree is gone
 
 
 @pytest.mark.slow
 def test_full_replication_matches_the_committed_baseline(tmp_path):
-    """The full configuration, run from scratch, changes no claim's status for the worse."""
+    """The full configuration, run from scratch, moves nothing against the committed baseline
+    (strict rule: no status change in either direction, no value beyond its printed digits)."""
     shutil.copytree(REPO / "config", tmp_path / "config")
     (tmp_path / "tests" / "baseline").mkdir(parents=True)
     shutil.copy(REPO / "tests" / "baseline" / "claims.json", tmp_path / "tests" / "baseline" / "claims.json")

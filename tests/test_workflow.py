@@ -1,5 +1,6 @@
 """The workflow end to end in a temporary directory, and bad input at the command line."""
 
+import os
 import re
 import subprocess
 import sys
@@ -116,3 +117,137 @@ def test_workflow_end_to_end(fast_run):
     out = changed.stdout + changed.stderr
     assert "rule uncertainty:" in out and "rule claims:" in out
     assert "rule modal:" not in out and "rule plants:" not in out
+
+
+# ---------------------------------------------------------------- the cache: code inputs
+
+RULE_SCRIPT = re.compile(r'(?ms)^rule (\w+):.*?^    script:\s*\n\s*"\.\./scripts/(\w+)\.py"')
+
+#: Run each workflow script with a stand-in ``snakemake`` object that stops it at its first
+#: use, after its imports ran; report the files of the package modules it loaded.
+_RUNTIME_IMPORTS = r"""
+import json, runpy, sys
+class Stop(Exception):
+    pass
+class Stand_in:
+    def __getattr__(self, name):
+        raise Stop(name)
+out = {}
+for script in sys.argv[1:]:
+    for name in [n for n in sys.modules if n == "replication" or n.startswith("replication.")]:
+        del sys.modules[name]
+    try:
+        runpy.run_path(script, init_globals={"snakemake": Stand_in()})
+    except Stop:
+        pass
+    out[script] = sorted(m.__file__ for n, m in sys.modules.items()
+                         if (n == "replication" or n.startswith("replication.")) and getattr(m, "__file__", None))
+print(json.dumps(out))
+"""
+
+
+def rule_scripts():
+    """Rule name -> its script's stem, read from the rule files."""
+    out = {}
+    for smk in (REPO / "workflow" / "rules").glob("*.smk"):
+        out.update(dict(RULE_SCRIPT.findall(smk.read_text())))
+    return out
+
+
+@pytest.fixture(scope="module")
+def runtime_imports():
+    """Rule -> the package files its script imports when it runs (relative to the repository)."""
+    import json
+    scripts = rule_scripts()
+    paths = [str(REPO / "workflow" / "scripts" / f"{s}.py") for s in scripts.values()]
+    p = subprocess.run([sys.executable, "-c", _RUNTIME_IMPORTS, *paths], capture_output=True, text=True,
+                       timeout=300, cwd=REPO)
+    assert p.returncode == 0, p.stderr[-3000:]
+    files = json.loads(p.stdout)
+    rel = lambda f: str(Path(f).resolve().relative_to(REPO))
+    return {rule: {rel(f) for f in files[str(REPO / "workflow" / "scripts" / f"{s}.py")]}
+            for rule, s in scripts.items()}
+
+
+def test_every_rule_script_is_found():
+    scripts = rule_scripts()
+    assert {"modal", "plants", "mu", "claims", "report", "figure_fig06", "montecarlo_gather"} <= set(scripts)
+    for s in scripts.values():
+        assert (REPO / "workflow" / "scripts" / f"{s}.py").is_file()
+
+
+@pytest.mark.slow
+def test_rule_inputs_cover_what_each_script_imports(fast_run, runtime_imports):
+    """Every package module a rule's script loads when it runs is among the rule's inputs, and
+    so are the data files it reads; a module no script loads is no rule's input."""
+    _, _, dry, _, _ = fast_run
+    inputs = {rule: {str(Path(f.strip()).resolve().relative_to(REPO)) for f in line.split(":", 1)[1].split(",")
+                     if f.strip().startswith(str(REPO))}
+              for rule, line in _rule_inputs(dry.stdout + dry.stderr).items()}
+    for rule, imported in runtime_imports.items():
+        assert rule in inputs, f"rule {rule} not in the dry run"
+        missing = imported - inputs[rule]
+        assert not missing, f"rule {rule} imports {sorted(missing)} but does not list them as inputs"
+        assert f"workflow/scripts/{rule_scripts()[rule]}.py" in inputs[rule]
+    assert "replication/registry.yaml" in inputs["claims"] and "replication/registry.yaml" in inputs["modal"]
+    assert "replication/config.schema.yaml" in inputs["modal"]
+    assert "replication/report/templates/report.html.j2" in inputs["report"]
+    # modules outside every closure (the CLI, the figure baseline) rerun nothing
+    everything = set().union(*inputs.values())
+    assert "replication/cli.py" not in everything
+    assert "replication/report/figure_baseline.py" not in everything
+
+
+def _downstream(rules, edges):
+    out, todo = set(rules), list(rules)
+    while todo:
+        r = todo.pop()
+        for a, b in edges:
+            if a == r and b not in out:
+                out.add(b)
+                todo.append(b)
+    return out
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("module", ["replication/model/weights.py", "replication/claims/compare.py",
+                                    "replication/robust/hinf.py", "workflow/scripts/pid.py"])
+def test_editing_a_module_reruns_exactly_its_importers_and_their_downstream(tmp_path, fast_run, runtime_imports,
+                                                                            module):
+    """A copy of the workflow beside a finished fast run: nothing to do; then one module is
+    edited (its mtime moves) and the dry run schedules exactly the rules whose scripts import
+    it, and the rules downstream of those in the rule graph."""
+    import shutil
+    run_dir, cfg, _, _, run = fast_run
+    assert run.returncode == 0
+    work = tmp_path / "copy"
+    work.mkdir()
+    for name in ("Snakefile", "workflow", "replication", "config"):
+        src = REPO / name
+        (shutil.copytree(src, work / name, copy_function=shutil.copy2,
+                         ignore=shutil.ignore_patterns("__pycache__")) if src.is_dir() else shutil.copy2(src, work / name))
+    for name in ("results", "figures", "report"):
+        shutil.copytree(run_dir / name, work / name, copy_function=shutil.copy2)
+    dry = lambda: replicate(work, "--configfile", str(cfg), "-n", "--cores", "1", "--", "--rerun-triggers", "mtime")
+    before = dry()
+    assert before.returncode == 0 and "Nothing to be done" in before.stdout + before.stderr, before.stdout[-2000:]
+
+    graph = subprocess.run([sys.executable, "-m", "snakemake", "--snakefile", str(work / "Snakefile"), "--directory",
+                            str(work), "--configfile", str(cfg), "--rulegraph"], capture_output=True, text=True)
+    assert graph.returncode == 0, graph.stderr[-2000:]
+    labels = dict(re.findall(r'(\d+)\[label = "(\w+)"', graph.stdout))
+    edges = [(labels[a], labels[b]) for a, b in re.findall(r"(\d+) -> (\d+)", graph.stdout)]
+
+    target = work / module
+    later = target.stat().st_mtime + 3600
+    os.utime(target, (later, later))
+    after = dry()
+    assert after.returncode == 0, after.stderr[-2000:]
+    scheduled = set(re.findall(r"^(?:local)?rule (\w+):", after.stdout + after.stderr, flags=re.M)) - {"all"}
+    importers = {rule for rule, files in runtime_imports.items() if module in files}
+    if module.startswith("workflow/scripts/"):
+        importers = {rule for rule, s in rule_scripts().items() if f"workflow/scripts/{s}.py" == module}
+    assert importers, f"no rule imports {module}"
+    expected = _downstream(importers, edges) - {"all"}
+    assert scheduled == expected, (f"editing {module}: scheduled {sorted(scheduled)}, expected {sorted(expected)} "
+                                   f"(importers {sorted(importers)})")

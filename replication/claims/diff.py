@@ -3,23 +3,40 @@
 A side is ``"paper"`` (the published values), a results directory (holding
 ``claims.csv``), a ``claims.csv`` file, a JSON baseline, or — resolved by the
 command line — a git revision built in a temporary worktree. Rows are matched on
-(id, reading). A change is *worse* when the status moves up :data:`SEVERITY`, or a
-row of A is missing from B.
+(id, reading).
+
+The rule (what counts as *moved*, the exit status 1 of ``replicate diff``):
+
+- a row's status changed, in either direction, or the row is new or absent;
+- a replicated value moved beyond its printed digits: for a ``digits`` claim
+  whose published value prints ``d`` decimals, by half a unit of the last
+  printed digit or more (``|b - a| >= 0.5 * 10**-d``, the precision the status
+  rule compares at); for any other numeric value (bounds, scientific notation,
+  values the paper does not give), by more than ``rtol`` relative
+  (``|b - a| > rtol * max(|a|, |b|)``; equal infinities do not move); a
+  non-numeric value moved when its text changed.
+
+A change is *worse* when the status moves up :data:`SEVERITY`, or a row of A is
+missing from B; ``--fail-on worse`` exits 1 only then. Against the paper nothing
+moves: the diff lists each row beside its published value.
 """
 
 import json
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
 
 from .readings import ALL_AXES
-from .registry import load_registry
+from .registry import load_registry, printed_decimals
 
 #: Order of statuses from best to worst; not-determinable and pending rank together.
 SEVERITY = {"reproduced": 0, "close": 1, "not-determinable": 2, "pending": 2, "discrepant": 3, "contradicted": 4}
 BASELINE_COLUMNS = ["id", "location", "reading", "published", "replicated", "status"]
 DIFF_COLUMNS = ["id", "location", "reading", "A", "B", "change", "status"]
+#: Relative tolerance for values without printed digits (bounds are shown to 4 significant digits).
+DEFAULT_RTOL = 1e-3
 
 
 def read_claims(source):
@@ -41,7 +58,10 @@ def read_claims(source):
     if not path.is_file():
         raise FileNotFoundError(f"diff: expected a results directory, claims.csv or JSON baseline, got {str(source)!r}")
     if path.suffix == ".json":
-        df = pd.DataFrame(json.loads(path.read_text()))
+        try:
+            df = pd.DataFrame(json.loads(path.read_text()))
+        except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+            raise ValueError(f"diff: {path} is not a JSON baseline ({exc})") from None
     else:
         df = pd.read_csv(path, dtype={a: str for a in ALL_AXES} | {"published": str, "replicated": str},
                          keep_default_na=False)
@@ -61,33 +81,102 @@ def paper_side(registry=None):
 
 @dataclass(frozen=True)
 class DiffResult:
-    """Rows of a diff and whether any claim got worse."""
+    """Rows of a diff and their counts.
+
+    Attributes
+    ----------
+    table : pandas.DataFrame
+        One row per (id, reading) with :data:`DIFF_COLUMNS`.
+    worse : int
+        Rows whose status got worse, or that B lacks.
+    changed : int
+        Rows whose status changed (either direction, new or absent rows included).
+    moved : int
+        Rows whose status is unchanged but whose value moved (see the module rule).
+    """
 
     table: pd.DataFrame
     worse: int
     changed: int
+    moved: int = 0
 
-    @property
-    def exit_code(self):
-        return 1 if self.worse else 0
+    def exit_code(self, fail_on="any"):
+        """1 when anything moved (``"any"``) or when a claim got worse (``"worse"``), else 0."""
+        if fail_on not in ("any", "worse"):
+            raise ValueError(f"fail_on: expected 'any' or 'worse', got {fail_on!r}")
+        if fail_on == "worse":
+            return 1 if self.worse else 0
+        return 1 if (self.changed or self.moved) else 0
 
 
-def diff_claims(a, b):
+def _number(text):
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return None
+
+
+def value_moved(a, b, published, rule, rtol=DEFAULT_RTOL):
+    """Whether replicated value ``b`` moved from ``a`` beyond its printed digits (module rule).
+
+    Parameters
+    ----------
+    a, b : str
+        The two replicated values as shown in ``claims.csv``.
+    published : str
+        The published value of the row (sets the digits of a ``digits`` claim).
+    rule : str or None
+        The registry rule of the claim (None when unknown).
+    rtol : float
+        Relative tolerance for numeric values without printed digits.
+    """
+    fa, fb = _number(a), _number(b)
+    if fa is None or fb is None:
+        return a != b
+    if math.isnan(fa) or math.isnan(fb):
+        return math.isnan(fa) != math.isnan(fb)
+    if math.isinf(fa) or math.isinf(fb):
+        return fa != fb
+    if rule == "digits":
+        try:
+            decimals = printed_decimals(published)
+        except ValueError:
+            decimals = None
+        if decimals is not None:
+            return abs(fb - fa) >= 0.5 * 10.0 ** (-decimals) * (1 - 1e-12)
+    return abs(fb - fa) > rtol * max(abs(fa), abs(fb))
+
+
+def diff_claims(a, b, rtol=DEFAULT_RTOL, registry=None):
     """Compare side ``a`` with side ``b`` (DataFrames of :data:`BASELINE_COLUMNS`).
 
     When ``a`` is the paper, every row of ``b`` is listed against its published value
-    and nothing counts as worse. Otherwise rows are matched on (id, reading).
+    and nothing moves. Otherwise rows are matched on (id, reading) and judged by the
+    module's rule.
+
+    Parameters
+    ----------
+    a, b : pandas.DataFrame
+    rtol : float
+        Relative tolerance for values without printed digits.
+    registry : list of Entry, optional
+        Gives each claim's rule (default: the package registry).
+
+    Returns
+    -------
+    DiffResult
     """
-    rows, worse, changed = [], 0, 0
+    rows, worse, changed, moved = [], 0, 0, 0
     if (a["status"] == "published").all():
         pub = a.set_index("id")["published"].to_dict()
         for _, r in b.iterrows():
             rows.append({"id": r["id"], "location": r["location"], "reading": r["reading"],
                          "A": pub.get(r["id"], ""), "B": r["replicated"], "change": "",
                          "status": f"published -> {r['status']}"})
-        return DiffResult(pd.DataFrame(rows, columns=DIFF_COLUMNS), 0, 0)
-    ia = a.set_index(["id", "reading"])
-    ib = b.set_index(["id", "reading"])
+        return DiffResult(pd.DataFrame(rows, columns=DIFF_COLUMNS), 0, 0, 0)
+    rules = {e.id: e.rule for e in (registry if registry is not None else load_registry())}
+    ia = a.drop_duplicates(["id", "reading"]).set_index(["id", "reading"])
+    ib = b.drop_duplicates(["id", "reading"]).set_index(["id", "reading"])
     for key in list(ia.index) + [k for k in ib.index if k not in ia.index]:
         ra = ia.loc[key] if key in ia.index else None
         rb = ib.loc[key] if key in ib.index else None
@@ -95,29 +184,32 @@ def diff_claims(a, b):
         sb = rb["status"] if rb is not None else "absent"
         va = ra["replicated"] if ra is not None else ""
         vb = rb["replicated"] if rb is not None else ""
-        change = _change(va, vb)
         if rb is None or (ra is not None and SEVERITY.get(sb, 5) > SEVERITY.get(sa, 5)):
             worse += 1
             mark = "worse"
         elif sa != sb:
             mark = "better" if ra is not None and SEVERITY.get(sb, 5) < SEVERITY.get(sa, 5) else "new"
         else:
-            mark = ""
-        changed += int(sa != sb or va != vb)
+            published = (ra if ra is not None else rb)["published"]
+            mark = "moved" if value_moved(va, vb, published, rules.get(key[0]), rtol) else ""
+        changed += int(sa != sb)
+        moved += int(mark == "moved")
         loc = (ra if ra is not None else rb)["location"]
-        rows.append({"id": key[0], "location": loc, "reading": key[1], "A": va, "B": vb, "change": change,
+        rows.append({"id": key[0], "location": loc, "reading": key[1], "A": va, "B": vb,
+                     "change": _change(va, vb),
                      "status": f"{sa} -> {sb}" + (f" ({mark})" if mark else "")})
-    return DiffResult(pd.DataFrame(rows, columns=DIFF_COLUMNS), worse, changed)
+    return DiffResult(pd.DataFrame(rows, columns=DIFF_COLUMNS), worse, changed, moved)
 
 
 def _change(a, b):
-    try:
-        fa, fb = float(a), float(b)
-    except ValueError:
+    fa, fb = _number(a), _number(b)
+    if fa is None or fb is None:
         return "" if a == b else f"{a} -> {b}"
-    if fa == fb:
+    if fa == fb or (math.isnan(fa) and math.isnan(fb)):
         return ""
-    return f"{fb - fa:+.3g}" + (f" ({100 * (fb - fa) / abs(fa):+.2g} %)" if fa not in (0.0,) and abs(fa) != float("inf") else "")
+    if not (math.isfinite(fa) and math.isfinite(fb)):
+        return f"{a} -> {b}"
+    return f"{fb - fa:+.3g}" + (f" ({100 * (fb - fa) / abs(fa):+.2g} %)" if fa != 0 else "")
 
 
 def render(result, fmt="text", only_changed=False):
@@ -126,18 +218,23 @@ def render(result, fmt="text", only_changed=False):
     if only_changed:
         t = t[(t["change"] != "") | t["status"].str.contains(r"\(")]
     if fmt == "json":
-        return json.dumps({"worse": result.worse, "changed": result.changed, "rows": t.to_dict("records")}, indent=1)
+        return json.dumps({"worse": result.worse, "changed": result.changed, "moved": result.moved,
+                           "rows": t.to_dict("records")}, indent=1)
     if fmt == "md":
         head = "| " + " | ".join(DIFF_COLUMNS) + " |\n|" + " --- |" * len(DIFF_COLUMNS) + "\n"
         body = "".join("| " + " | ".join(str(v).replace("|", "\\|") for v in r) + " |\n"
                        for r in t.itertuples(index=False))
-        return head + body + f"\n{result.worse} worse, {result.changed} changed\n"
+        return head + body + f"\n{_summary(result)}\n"
     if fmt != "text":
         raise ValueError(f"--format: expected text, md or json, got {fmt!r}")
     widths = {c: min(40, max(len(c), *(len(str(v)) for v in t[c]))) if len(t) else len(c) for c in DIFF_COLUMNS}
     line = lambda vals: "  ".join(str(v)[:widths[c]].ljust(widths[c]) for c, v in zip(DIFF_COLUMNS, vals))
     return "\n".join([line(DIFF_COLUMNS)] + [line(r) for r in t.itertuples(index=False)]
-                     + [f"{result.worse} worse, {result.changed} changed"]) + "\n"
+                     + [_summary(result)]) + "\n"
+
+
+def _summary(result):
+    return f"{result.worse} worse, {result.changed} changed status, {result.moved} moved value"
 
 
 def write_baseline(claims, path):
