@@ -7,7 +7,7 @@ import pytest
 from replication.errors import ParameterError
 from replication.model.modal import modal_model
 from replication.model.plant import (PlantParameters, characteristic_polynomial, corner_plants, freqresp,
-                               freqresp_many, inv_stack, physical_plant, plant_ss, plant_tf, poles,
+                               freqresp_many, inv_stack, physical_from_parameters, physical_plant, plant_ss, plant_tf, poles,
                                scaled_plant, stability_class)
 
 from .conftest import PAPER
@@ -84,6 +84,26 @@ def test_physical_plant_agrees_with_eq18():
                                                / (s ** 2 + m.omega[:, None] ** 2), axis=0)))
     np.testing.assert_allclose(H[0, 0], theta, rtol=1e-9)
     np.testing.assert_allclose(H[3, 0], m.phi_tip @ H[1:3, 0], rtol=1e-12)
+
+
+def test_one_physical_builder_from_model_and_from_parameters():
+    """physical_plant (modal alpha, gamma) and physical_from_parameters (beta, eta via Eqs. 16-17)
+    are one builder: with damping both equal the Eq. 18 response Q = A(s)^-1 [1, 1]^T tau, tip
+    y(l) = phi^T Q (Eq. 3) and theta = (tau / J - sum gamma_i s^2 Q_i) / s^2 (Eq. 13)."""
+    m = modal_model(**PAPER)
+    zeta = 0.02
+    params = PlantParameters.from_modal(m, zeta=zeta)
+    a = physical_from_parameters(params, m.J_tot, m.phi_tip)(1j * W)          # (2, 1, F)
+    b = physical_plant(m, zeta=zeta)(1j * W)                                   # (4, 1, F)
+    Q = freqresp(params, W).sum(axis=1)                                        # Eq. 18 with damping
+    s = 1j * W
+    theta = (1 / m.J_tot - np.sum(m.gamma[:, None] * s ** 2 * Q, axis=0)) / s ** 2
+    for H, tip_row in ((a, 1), (b, 3)):
+        np.testing.assert_allclose(H[0, 0], theta, rtol=1e-9)
+        np.testing.assert_allclose(H[tip_row, 0], m.phi_tip @ Q, rtol=1e-9)
+    np.testing.assert_allclose(b[1:3, 0], Q, rtol=1e-9)
+    with pytest.raises(ParameterError, match="zeta"):
+        physical_plant(m, zeta=1.0)
 
 
 def test_scaled_plant_and_inverse_stack():

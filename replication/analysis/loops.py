@@ -18,33 +18,9 @@ Both give a square 2 x 2 loop u = K e, e = r - y, y = G_loop u.
 import control
 import numpy as np
 
-from ..model.plant import plant_ss
+from ..model.plant import physical_from_parameters, plant_ss
 
 LOOP_OPTIONS = ("literal", "physical")
-
-
-def physical_from_parameters(params, J_tot, phi_tip):
-    """tau -> (theta, y(l)) from Eqs. 9, 13 with alpha_i = J_tot / beta_i, gamma_i = eta_i / J_tot
-    (Eqs. 16-17 inverted), omega_i the plant's omega-bar, and the tip mode values phi_i(l).
-
-    Returns
-    -------
-    control.StateSpace
-        One input (tau [N m]), outputs theta [rad] and y(l) [m]; order 2 (n + 1).
-    """
-    n = params.n_modes
-    alpha = J_tot / params.beta
-    gamma = params.eta / J_tot
-    M = np.eye(n + 1)
-    M[0, 1:] = gamma
-    M[1:, 0] = -alpha
-    K = np.diag(np.r_[0.0, params.omega ** 2])
-    C = np.diag(np.r_[0.0, 2.0 * params.zeta * params.omega])
-    Minv = np.linalg.inv(M)
-    A = np.block([[np.zeros((n + 1, n + 1)), np.eye(n + 1)], [-Minv @ K, -Minv @ C]])
-    B = np.r_[np.zeros(n + 1), Minv @ np.r_[1.0 / J_tot, np.zeros(n)]][:, None]
-    Cm = np.vstack([np.r_[1.0, np.zeros(2 * n + 1)], np.r_[0.0, phi_tip, np.zeros(n + 1)]])
-    return control.ss(A, B, Cm, np.zeros((2, 1)))
 
 
 def loop_plant(reading, params, J_tot=None, phi_tip=None):

@@ -235,8 +235,8 @@ def scaled_plant(nominal, beta=1.0, eta=1.0, omega=1.0, label="perturbed"):
                    omega=nominal.omega * omega, label=label)
 
 
-def physical_plant(model, zeta=0.0):
-    """Single-torque plant tau -> (theta, q_1..q_n, y(l, t)) from Eqs. 9, 13 and 3.
+def arm_state_space(alpha, gamma, omega, J_tot, phi_tip, zeta=0.0):
+    """Single-torque arm tau -> (theta, q_1..q_n, y(l, t)) from Eqs. 9, 13 and 3: the one builder.
 
     Eq. 9: q_i'' + 2 zeta omega_i q_i' + omega_i^2 q_i = alpha*_i theta'';
     Eq. 13: theta'' + sum gamma_i q_i'' = tau / J_tot; tip deflection
@@ -244,30 +244,74 @@ def physical_plant(model, zeta=0.0):
 
     Parameters
     ----------
-    model : replication.modal.ModalModel
+    alpha, gamma : array_like
+        Coupling coefficients alpha*_i (Eq. 11) and gamma_i (Eq. 14), one per mode.
+    omega : array_like
+        Modal frequencies [rad/s].
+    J_tot : float
+        Total inertia [kg m^2].
+    phi_tip : array_like
+        Mode values at the tip phi_i(l).
     zeta : float
-        Modal damping ratio.
+        Modal damping ratio, 0 <= zeta < 1.
 
     Returns
     -------
     control.StateSpace
         One input (tau [N m]); outputs theta [rad], q_1..q_n, y(l) [m]. Its order
         is 2 (n + 1): the rigid-body double integrator and n flexible modes.
+
+    Raises
+    ------
+    ParameterError
+        If zeta is outside [0, 1).
     """
     if not 0 <= zeta < 1:
         raise ParameterError(f"zeta: expected 0 <= zeta < 1, got {zeta!r}")
-    n = model.n_modes
+    alpha, gamma, omega, phi_tip = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (alpha, gamma, omega, phi_tip))
+    n = omega.size
     Mm = np.eye(n + 1)
-    Mm[0, 1:] = model.gamma
-    Mm[1:, 0] = -model.alpha
-    K = np.diag(np.r_[0.0, model.omega ** 2])
-    C = np.diag(np.r_[0.0, 2.0 * zeta * model.omega])
-    f = np.r_[1.0 / model.J_tot, np.zeros(n)]
+    Mm[0, 1:] = gamma
+    Mm[1:, 0] = -alpha
+    K = np.diag(np.r_[0.0, omega ** 2])
+    C = np.diag(np.r_[0.0, 2.0 * zeta * omega])
+    f = np.r_[1.0 / J_tot, np.zeros(n)]
     Minv = np.linalg.inv(Mm)
     A = np.block([[np.zeros((n + 1, n + 1)), np.eye(n + 1)], [-Minv @ K, -Minv @ C]])
     B = np.r_[np.zeros(n + 1), Minv @ f][:, None]
     Cpos = np.hstack([np.eye(n + 1), np.zeros((n + 1, n + 1))])
-    tip = np.r_[0.0, model.phi_tip, np.zeros(n + 1)][None, :]
+    tip = np.r_[0.0, phi_tip, np.zeros(n + 1)][None, :]
     Cm = np.vstack([Cpos, tip])
     names = ["theta"] + [f"q{i + 1}" for i in range(n)] + ["y_tip"]
     return control.ss(A, B, Cm, np.zeros((n + 2, 1)), inputs=["tau"], outputs=names)
+
+
+def physical_plant(model, zeta=0.0):
+    """:func:`arm_state_space` of a modal model (its alpha*_i, gamma_i, omega_i, J_tot, phi_i(l)).
+
+    Parameters
+    ----------
+    model : replication.model.modal.ModalModel
+    zeta : float
+        Modal damping ratio.
+
+    Returns
+    -------
+    control.StateSpace
+        One input (tau [N m]); outputs theta [rad], q_1..q_n, y(l) [m].
+    """
+    return arm_state_space(model.alpha, model.gamma, model.omega, model.J_tot, model.phi_tip, zeta)
+
+
+def physical_from_parameters(params, J_tot, phi_tip):
+    """:func:`arm_state_space` of plant parameters: alpha_i = J_tot / beta_i, gamma_i = eta_i / J_tot
+    (Eqs. 16-17 inverted), the plant's omega-bar and zeta, and the tip mode values phi_i(l).
+
+    Returns
+    -------
+    control.StateSpace
+        One input (tau [N m]), outputs theta [rad] and y(l) [m]; order 2 (n + 1).
+    """
+    P = arm_state_space(J_tot / params.beta, params.eta / J_tot, params.omega, J_tot, phi_tip, params.zeta)
+    rows = [0, params.n_modes + 1]
+    return control.ss(P.A, P.B, P.C[rows], P.D[rows])

@@ -5,7 +5,8 @@ import numpy as np
 import pandas as pd
 
 from ..claims.compare import UNDEFINED
-from ..analysis.loops import loop_plant, physical_from_parameters
+from ..analysis.loops import loop_plant
+from ..model.plant import physical_from_parameters
 from ..analysis.pid import pid_loop, total_variation_excess, tune_pid
 from ..claims.readings import axis_values, downstream_plant_readings, is_literal
 from ..claims.registry import entry
