@@ -3,10 +3,50 @@
 import control
 import numpy as np
 import pytest
+import slycot
+from scipy.optimize import minimize_scalar
 
 from replication.robust import (HinfError, freqresp, hinfnorm, hinfsyn, lft_lower, lft_upper)
 
 from .conftest import case, rp_plant, ss_from
+
+
+def _sigma_max(sys, w):
+    """Largest singular value of C (jwI - A)^-1 B + D at each w, by numpy alone."""
+    A, B, C, D = (np.asarray(M, dtype=float) for M in (sys.A, sys.B, sys.C, sys.D))
+    eye = np.eye(A.shape[0])
+    return np.array([np.linalg.svd(C @ np.linalg.solve(1j * wk * eye - A, B) + D, compute_uv=False)[0]
+                     for wk in np.atleast_1d(w)])
+
+
+def _swept_peak(sys, w_hi=1e4, n=4000):
+    """Peak gain from a dense sweep (w = 0 and a log grid up to w_hi), refined by a bounded 1-D
+    search between the neighbours of the best grid point."""
+    w = np.concatenate([[0.0], np.logspace(-4, np.log10(w_hi), n)])
+    s = _sigma_max(sys, w)
+    k = int(np.argmax(s))
+    res = minimize_scalar(lambda x: -_sigma_max(sys, x)[0], bounds=(w[max(k - 1, 0)], w[min(k + 1, n)]),
+                          method="bounded", options={"xatol": 1e-10 * max(w[k], 1e-6)})
+    return max(s[k], -res.fun)
+
+
+def _independent_norm(sys):
+    """||sys||_inf by python-control's Hamiltonian bisection (method="scipy", not SLICOT AB13DD).
+
+    python-control 0.10.2 builds that Hamiltonian with an identity sized by the outputs, so it fails
+    for non-square systems; zero rows or columns (which leave the norm unchanged) make it square.
+    """
+    A, B, C, D = (np.asarray(M, dtype=float) for M in (sys.A, sys.B, sys.C, sys.D))
+    p, m = D.shape
+    k = max(p, m)
+    B, C = np.hstack([B, np.zeros((B.shape[0], k - m))]), np.vstack([C, np.zeros((k - p, C.shape[1]))])
+    D = np.pad(D, ((0, k - p), (0, k - m)))
+    return control.norm(control.ss(A, B, C, D), p="inf", tol=1e-10, method="scipy")
+
+
+def _closed_loop(P, K, nmeas, ncon):
+    """F_L(P, K) built by python-control's own StateSpace.lft (not the package's lft_lower)."""
+    return control.ss(P).lft(control.ss(K), nu=ncon, ny=nmeas)
 
 
 def test_hinfnorm_published_cases():
@@ -25,24 +65,46 @@ def test_sb10fd_example_fixed_gamma_closed_loop_poles():
     P = ss_from(d["inputs"])
     r = hinfsyn(P, 2, 2, gamma=d["inputs"]["gamma"])
     expected = np.array(d["expected"]["closed_loop_poles_re"]) + 1j * np.array(d["expected"]["closed_loop_poles_im"])
-    got = np.linalg.eigvals(r.CL.A)
-    for p in expected:
-        assert np.min(np.abs(got - p)) <= d["tolerance"]["poles_rel"] * abs(p) * 10
-    assert r.gamma <= 15 and r.gamma == pytest.approx(hinfnorm(lft_lower(P, r.K))[0], rel=1e-9)
+    CL = _closed_loop(P, r.K, 2, 2)
+    for got in (np.linalg.eigvals(r.CL.A), np.linalg.eigvals(CL.A)):
+        assert len(got) == len(expected)
+        for p in expected:
+            assert np.min(np.abs(got - p)) <= d["tolerance"]["poles_rel"] * abs(p) * 10
+    assert np.max(np.linalg.eigvals(CL.A).real) < 0
+    # Derived value, NOT published (case notes): ||lft(P, K)||_inf ~= 13.32 for the gamma = 15 controller.
+    # Checked with two norms independent of the package's AB13DD call: python-control's Hamiltonian
+    # bisection and a refined frequency sweep, both on the closed loop python-control builds from P and K.
+    norm = _swept_peak(CL)
+    assert round(norm, 2) == 13.32
+    assert _independent_norm(CL) == pytest.approx(norm, rel=1e-4)
+    assert r.gamma == pytest.approx(norm, rel=1e-8) and norm <= 15
 
 
 def test_sb10fd_example_optimal_gamma():
+    """Optimal gamma of the SB10FD example data.
+
+    Derived value, NOT published (case notes): gamma_opt ~= 10.18. hinfsyn promises the optimum in
+    (gamma_lower, gamma_design], gamma_design at most 1 % above it, and gamma = the achieved norm.
+    """
     d = case("hinf_slicot_sb10fd_example")
     P = ss_from(d["inputs"])
     r = hinfsyn(P, 2, 2)
-    # the optimum lies in (gamma_lower, gamma_design]; design at most 1 % above it
+    # the printed 10.18 stands for [10.175, 10.185): the bracket must overlap that interval
     assert r.gamma_lower < r.gamma <= r.gamma_design <= 1.01 * r.gamma_lower
-    assert 10.0 < r.gamma < 10.4                         # case notes: optimum about 10.18
-    assert np.max(np.linalg.eigvals(r.CL.A).real) < 0
-    # independent norm: a dense frequency sweep of the closed loop never exceeds gamma
-    w = np.logspace(-2, 3, 3000)
-    sweep = np.linalg.svd(np.moveaxis(freqresp(r.CL, w), -1, 0), compute_uv=False)[:, 0].max()
-    assert sweep <= r.gamma * (1 + 1e-9) and sweep >= 0.98 * r.gamma
+    assert r.gamma_lower < 10.185 and r.gamma_design >= 10.175
+    assert r.gamma <= 1.01 * 10.185                     # within 1 % above the optimum
+    # SLICOT SB10AD's own gamma iteration (a different routine from hinfsyn's SB10FD bisection)
+    gamma_ad = slycot.sb10ad(P.nstates, P.ninputs, P.noutputs, 2, 2, 100.0, P.A, P.B, P.C, P.D,
+                             job=1, gtol=1e-6)[0]
+    assert round(gamma_ad, 2) == 10.18
+    assert r.gamma_lower <= gamma_ad * (1 + 1e-5) and gamma_ad <= r.gamma_design * (1 + 1e-5)
+    # the achieved norm, independently: closed loop from python-control, stable by its eigenvalues
+    CL = _closed_loop(P, r.K, 2, 2)
+    assert np.max(np.linalg.eigvals(CL.A).real) < 0
+    norm = _swept_peak(CL)
+    assert r.gamma == pytest.approx(norm, rel=1e-8)
+    assert _independent_norm(CL) == pytest.approx(norm, rel=1e-4)
+    assert 10.175 <= norm <= 1.01 * 10.185
 
 
 def test_pycontrol_first_order_case():
@@ -58,7 +120,11 @@ def test_pycontrol_first_order_case():
 def test_closed_loop_norm_equals_gamma_on_rp_problem():
     P = rp_plant()
     r = hinfsyn(P, 1, 1)
-    assert r.gamma == pytest.approx(hinfnorm(lft_lower(P, r.K, 1, 1))[0], rel=1e-9)
+    CL = _closed_loop(P, r.K, 1, 1)
+    assert np.max(np.linalg.eigvals(CL.A).real) < 0
+    norm = _swept_peak(CL)
+    assert r.gamma == pytest.approx(norm, rel=1e-8)
+    assert _independent_norm(CL) == pytest.approx(norm, rel=1e-4)
     assert r.gamma <= r.gamma_design <= 1.01 * r.gamma_lower
 
 
