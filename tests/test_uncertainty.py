@@ -3,9 +3,10 @@
 import numpy as np
 import pytest
 
-from replication.model.plant import PlantParameters, corner_plants, poles, scaled_plant
+from replication.model.plant import PlantParameters, corner_plants, plant_ss, poles, scaled_plant
 from replication.model.uncertainty import (binned_max, cover_check, distinct_curves, frequency_grid,
                                      relative_errors, sigma_max_stack, unbounded_frequencies)
+from replication.robust.ucover import relative_error
 from replication.model.weights import magnitude, multiplicative_weight, performance_weight, template_parameters
 
 NOM = PlantParameters([1.15, 2.68], [0.83, -0.45], [10.2, 104.1])
@@ -52,6 +53,21 @@ def test_cover_check_bands_and_bound():
     ok = cover_check(omega, errors, 4 * np.ones_like(omega))
     assert ok.bounded and ok.bands == () and ok.fraction_violated == 0
     assert not cover_check(omega, errors, 4 * np.ones_like(omega), unbounded_at=[6.0]).bounded
+
+
+def test_two_relative_errors_agree_on_the_corner_plants():
+    """model.uncertainty.relative_errors (polynomial matrices, (A - A_p) G_p) and robust.ucover.relative_error
+    (state space, G^-1 (G_p - G) by a linear solve) are two computations of one quantity: the sigma form's
+    maximum over the plants equals ucover's, and the elementwise (1, 1) entry equals ucover's on the SISO
+    G_11. Damped, so that no pole lies on the grid."""
+    nom = PlantParameters(NOM.beta, NOM.eta, NOM.omega, zeta=0.02)
+    corners = corner_plants(nom, 0.25)[::7]
+    w = np.logspace(-2, 3, 300)
+    sigma = relative_errors(nom, corners, w, "sigma")[:, 0, 0].max(axis=0)
+    np.testing.assert_allclose(relative_error([plant_ss(c) for c in corners], plant_ss(nom), w), sigma, rtol=1e-7)
+    elem = relative_errors(nom, corners, w, "elementwise")[:, 0, 0].max(axis=0)
+    siso = relative_error([plant_ss(c)[0, 0] for c in corners], plant_ss(nom)[0, 0], w)
+    np.testing.assert_allclose(siso, elem, rtol=1e-7)
 
 
 def test_sigma_closed_form_equals_svd():
