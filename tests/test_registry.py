@@ -3,8 +3,8 @@
 import pytest
 
 from replication.errors import RegistryError
-from replication.claims.registry import (load_registry, parse_number, parse_registry, printed_decimals,
-                                  printed_lambdas, printed_plant_parameters)
+from replication.claims.registry import (REGISTRY_PATH, entry, load_registry, parse_number, parse_registry,
+                                         printed_decimals, printed_lambdas, printed_plant_parameters)
 from replication.stages import AVAILABLE
 
 GOOD = """entries:
@@ -104,5 +104,40 @@ def test_duplicate_id_and_bad_yaml():
         parse_registry("- 1")
 
 
-def test_package_registry_loads():
-    assert load_registry() is load_registry()
+def _edited_copy(tmp_path, name, old, new):
+    """A copy of the package registry with the first ``old`` replaced by ``new``."""
+    text = REGISTRY_PATH.read_text(encoding="utf-8")
+    assert old in text
+    path = tmp_path / name
+    path.write_text(text.replace(old, new, 1), encoding="utf-8")
+    return path
+
+
+def test_a_load_reflects_the_file_it_reads(tmp_path):
+    """Loading an edited copy returns the edit; the package registry and an untouched copy do not."""
+    pristine = _edited_copy(tmp_path, "same.yaml", 'published: "1.88"', 'published: "1.88"')
+    edited = _edited_copy(tmp_path, "edited.yaml", 'published: "1.88"', 'published: "1.87"')
+    assert printed_lambdas(load_registry()) == (1.88, 4.69, 7.85)        # Sec. 2 as printed
+    assert printed_lambdas(load_registry(pristine)) == (1.88, 4.69, 7.85)
+    assert printed_lambdas(load_registry(edited)) == (1.87, 4.69, 7.85)
+    assert entry("lambda.1", load_registry(edited)).published == "1.87"
+    # an entry removed from a copy is gone from that copy's registry only
+    text = REGISTRY_PATH.read_text(encoding="utf-8")
+    start = text.index("- id: lambda.3")
+    end = text.index("\n- id:", start + 1)
+    short = tmp_path / "short.yaml"
+    short.write_text(text[:start] + text[end + 1:], encoding="utf-8")
+    assert len(load_registry(short)) == len(load_registry()) - 1
+    with pytest.raises(KeyError, match="lambda.3"):
+        entry("lambda.3", load_registry(short))
+    assert entry("lambda.3", load_registry()).published == "7.85"
+
+
+@pytest.mark.xfail(strict=True, reason="load_registry is lru_cache'd on the path: a second load of an edited "
+                                       "file returns the first load's entries (reported, not fixed here)")
+def test_a_second_load_of_an_edited_file_sees_the_edit(tmp_path):
+    path = _edited_copy(tmp_path, "registry.yaml", 'published: "1.88"', 'published: "1.88"')
+    assert printed_lambdas(load_registry(path))[0] == 1.88
+    path.write_text(path.read_text(encoding="utf-8").replace('published: "1.88"', 'published: "1.87"', 1),
+                    encoding="utf-8")
+    assert printed_lambdas(load_registry(path))[0] == 1.87
