@@ -285,7 +285,8 @@ def main(argv=None):
     try:
         return handler(argv, Path(os.getcwd()))
     except (ConfigError, FileNotFoundError, ValueError) as exc:
-        print(f"replicate: {exc}", file=sys.stderr)
+        message = str(exc)
+        print(message if message.startswith("replicate") else f"replicate: {message}", file=sys.stderr)
         return 2
 
 

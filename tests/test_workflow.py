@@ -53,6 +53,34 @@ def test_unknown_config_file(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.parametrize("args, needle", [
+    (("--cores", "0"), "--cores"),
+    (("--cores", "many"), "--cores"),
+    (("--config", "novalue"), "KEY=VALUE"),
+    (("--config", "model.payload_mass=[1,"), "model.payload_mass"),
+    (("--config=model.payload_mass=-1",), "model.payload_mass"),
+    (("--configfile", "."), "--configfile"),
+    (("--configfiles", "a.yaml", "b.yaml"), "--configfiles"),
+    (("--forcerun", "mu"), "--forcerun"),                    # Snakemake options go after --
+    (("diif",), "diif"),
+    (("figures", "--baseline", "nowhere"), "figures"),
+    (("report",), "report"),
+])
+def test_bad_command_line_exits_2_with_one_line_and_writes_nothing(tmp_path, args, needle):
+    r = replicate(tmp_path, *args)
+    assert r.returncode == 2, (r.stdout, r.stderr)
+    lines = [line for line in r.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and needle in lines[0], r.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("sub", ["diff", "figures", "report", "run"])
+def test_subcommand_help(tmp_path, sub):
+    r = replicate(tmp_path, sub, "--help")
+    assert r.returncode == 0 and f"replicate {sub}" in r.stdout
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_help():
     r = replicate(REPO, "--help")
     assert r.returncode == 0 and "replicate" in r.stdout
