@@ -56,16 +56,60 @@ def test_unit_gain_root_locus_equals_state_space_closed_loop():
                 assert np.min(np.abs(ss_poles - p)) < 1e-6 * max(1, abs(p))
 
 
-def test_s_plus_t_is_identity_and_maps_agree():
+def _loop_by_interconnect(G, K):
+    """The loop u = K (r - y), y = G (u + di), built by python-control's interconnect from named blocks.
+
+    Signals: r (reference), di (disturbance at the plant input), e = r - y, u = K e,
+    y = G (u + di). Returns the closed loop from [r, di] to [e, y, u].
+    """
+    G, K = control.ss(G), control.ss(K)
+    n = G.noutputs
+    names = lambda base, k: [f"{base}[{i}]" for i in range(k)]
+    Gn = control.ss(G.A, G.B, G.C, G.D, inputs=names("ug", n), outputs=names("y", n), name="G")
+    Kn = control.ss(K.A, K.B, K.C, K.D, inputs=names("e", n), outputs=names("u", n), name="K")
+    err = control.summing_junction(inputs=["r", "-y"], output="e", dimension=n, name="err")
+    inp = control.summing_junction(inputs=["u", "di"], output="ug", dimension=n, name="inp")
+    return control.interconnect([Gn, Kn, err, inp], inputs=names("r", n) + names("di", n),
+                                outputs=names("e", n) + names("y", n) + names("u", n))
+
+
+def test_sensitivities_match_an_independent_interconnection():
+    """S, T, K S, S G, T_1 (Eqs. 24-29) as computed by the package, against the same maps read off
+    a python-control interconnect of G and K: S = r -> e, T = r -> y, K S = r -> u, S G = di -> y,
+    T_1 = -(di -> u)."""
+    Wm = multiplicative_weight(0.25, 1000, 50, 2)
+    Wp = performance_weight_coefficients(1 / 1.1, 1.82, 2e-4)
+    w = np.array([0.01, 0.3, 1.0, 7.5, 10.2, 42.0, 104.1, 900.0])
+    G = loop_plant("literal", PlantParameters(PRINTED.beta, PRINTED.eta, PRINTED.omega, zeta=0.01))
+    for K in (K44, K40):
+        loop = _loop_by_interconnect(G, K)
+        assert loop.ninputs == 4 and loop.noutputs == 6
+        ref = np.stack([loop(1j * wk) for wk in w])                               # (F, 6, 4)
+        S, T, KS = ref[:, 0:2, 0:2], ref[:, 2:4, 0:2], ref[:, 4:6, 0:2]
+        SG, T1 = ref[:, 2:4, 2:4], -ref[:, 4:6, 2:4]
+        d = closed_loop_frequency_data(G, K, Wm, Wp, 1.0, w)
+        for name, want in (("S", S), ("T", T), ("KS", KS), ("SG", SG), ("T1", T1)):
+            np.testing.assert_allclose(d[name], want, rtol=1e-7, atol=1e-10, err_msg=name)
+        maps = closed_loop_maps(G, K)
+        for name, want in (("S", S), ("T", T), ("KS", KS), ("SG", SG), ("T1", T1)):
+            got = np.stack([control.ss(maps[name])(1j * wk) for wk in w])
+            np.testing.assert_allclose(got, want, rtol=1e-7, atol=1e-10, err_msg=name)
+        # side check: S + T = I on the independent construction
+        np.testing.assert_allclose(S + T, np.broadcast_to(np.eye(2), S.shape), atol=1e-9)
+        # the closed loop's poles: the package's closed_loop_poles against the interconnect's
+        want = np.sort_complex(np.linalg.eigvals(loop.A))
+        got = np.sort_complex(closed_loop_poles(G, K))
+        assert len(got) == len(want)
+        for p in want:
+            assert np.min(np.abs(got - p)) < 1e-6 * max(1, abs(p))
+
+
+def test_single_full_block_mu_is_sigma_max():
+    """NP of Eq. 24: with one full complex block mu equals sigma-bar of N_22 = W_p S."""
     Wm = multiplicative_weight(0.25, 1000, 50, 2)
     Wp = performance_weight_coefficients(1 / 1.1, 1.82, 2e-4)
     G = loop_plant("literal", PlantParameters(PRINTED.beta, PRINTED.eta, PRINTED.omega, zeta=0.01))
     d = closed_loop_frequency_data(G, K44, Wm, Wp, 1.0, W)
-    np.testing.assert_allclose(d["S"] + d["T"], np.broadcast_to(np.eye(2), d["S"].shape), atol=1e-9)
-    maps = closed_loop_maps(G, K44)
-    np.testing.assert_allclose(np.moveaxis(freqresp(maps["S"], W), -1, 0), d["S"], rtol=1e-6, atol=1e-9)
-    np.testing.assert_allclose(np.moveaxis(freqresp(maps["KS"], W), -1, 0), d["KS"], rtol=1e-6, atol=1e-9)
-    # single full block: mu equals sigma-bar (NP of Eq. 24)
     N = n_matrix(d, "eq28")
     np.testing.assert_allclose(mussv(N[2:, 2:], [[2, 2]], lower=False).upper,
                                np.linalg.svd(np.moveaxis(N[2:, 2:], -1, 0), compute_uv=False)[:, 0], rtol=1e-10)
@@ -105,9 +149,24 @@ def test_reduced_controller_error_within_balanced_truncation_bound():
         assert hinfnorm(K - r.sys)[0] <= r.error_bound * (1 + 1e-6) + 1e-12, order
 
 
-def test_state_space_table_round_trip():
-    from replication.tables import state_space_from_table, state_space_table
-    K = control.ss(K44)
-    back = state_space_from_table(state_space_table(K))
-    np.testing.assert_array_equal(back.A, K.A)
-    np.testing.assert_array_equal(back.D, K.D)
+def test_state_space_table_round_trip(tmp_path):
+    """state_space_table -> write_table -> read_table -> state_space_from_table (the stages' own path
+    through a CSV) returns A, B, C, D bit for bit and the same frequency response, for the Eq. 44
+    controller, a non-square system and a static gain."""
+    from replication.tables import read_table, state_space_from_table, state_space_table, write_table
+    rng = np.random.default_rng(11)
+    cases = {"eq44": control.ss(K44),
+             "3x2": control.ss(rng.standard_normal((4, 4)) - 3 * np.eye(4), rng.standard_normal((4, 2)),
+                               rng.standard_normal((3, 4)), rng.standard_normal((3, 2))),
+             "static": control.ss([], [], [], [[1.0 / 3.0, -2.0]])}
+    s = 1j * np.array([0.0, 0.5, 10.2, 104.1, 1e4])
+    for name, K in cases.items():
+        path = tmp_path / f"{name}.csv"
+        write_table(state_space_table(K), path)
+        back = state_space_from_table(read_table(path))
+        for m in "ABCD":
+            want = np.atleast_2d(np.asarray(getattr(K, m), dtype=float))
+            got = np.atleast_2d(np.asarray(getattr(back, m), dtype=float))
+            assert got.shape == want.shape, (name, m)
+            np.testing.assert_array_equal(got, want, err_msg=f"{name}.{m}")
+        np.testing.assert_array_equal(np.stack([back(x) for x in s]), np.stack([K(x) for x in s]))
