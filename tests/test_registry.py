@@ -133,8 +133,6 @@ def test_a_load_reflects_the_file_it_reads(tmp_path):
     assert entry("lambda.3", load_registry()).published == "7.85"
 
 
-@pytest.mark.xfail(strict=True, reason="load_registry is lru_cache'd on the path: a second load of an edited "
-                                       "file returns the first load's entries (reported, not fixed here)")
 def test_a_second_load_of_an_edited_file_sees_the_edit(tmp_path):
     path = _edited_copy(tmp_path, "registry.yaml", 'published: "1.88"', 'published: "1.88"')
     assert printed_lambdas(load_registry(path))[0] == 1.88

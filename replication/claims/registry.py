@@ -211,11 +211,19 @@ def parse_registry(text, source="<registry>"):
     return tuple(entries)
 
 
-@lru_cache(maxsize=None)
 def load_registry(path=None):
-    """Load the registry file (default: the package's ``registry.yaml``)."""
-    path = Path(path) if path else REGISTRY_PATH
-    return parse_registry(path.read_text(encoding="utf-8"), source=str(path))
+    """Load the registry file (default: the package's ``registry.yaml``).
+
+    The file is read on every call; parsing is cached on its content, so an edited
+    file is never served stale.
+    """
+    path = (Path(path) if path else REGISTRY_PATH).resolve()
+    return _parse_cached(path.read_text(encoding="utf-8"), str(path))
+
+
+@lru_cache(maxsize=16)
+def _parse_cached(text, source):
+    return parse_registry(text, source=source)
 
 
 def entry(entry_id, registry=None):
