@@ -237,6 +237,74 @@ def report_main(args, workdir):
     return 0
 
 
+def check_registry(path=None):
+    """Validate the registry before anything runs: its format (one line naming the entry and its
+    line) and that every compared entry names a stage that exists."""
+    from .claims.registry import load_registry
+    from .stages import AVAILABLE
+    for e in load_registry(path):
+        if not e.is_input and e.stage not in AVAILABLE:
+            raise ConfigError(f"registry entry {e.id!r} (line {e.line}): stage: expected one of "
+                              f"{', '.join(AVAILABLE)}, got {e.stage!r}")
+
+
+def _snakemake_processes(workdir):
+    """Live Snakemake processes working in ``workdir`` (pid list)."""
+    import psutil
+    target = str(Path(workdir).resolve())
+    pids = []
+    for proc in psutil.process_iter(["pid", "cmdline", "cwd"]):
+        try:
+            cmd = proc.info["cmdline"] or []
+            if proc.info["pid"] == os.getpid() or not any("snakemake" in c for c in cmd[:3]):
+                continue
+            dirs = [cmd[i + 1] for i, c in enumerate(cmd[:-1]) if c in ("--directory", "-d")]
+            where = dirs[0] if dirs else proc.info["cwd"]
+            if where and str(Path(where).resolve()) == target:
+                pids.append(proc.info["pid"])
+        except (psutil.Error, OSError):
+            continue
+    return pids
+
+
+def check_lock(workdir):
+    """Refuse to start while Snakemake's lock is held: by a live run (wait for it) or by a run
+    that was killed (stale: say how to clear it safely)."""
+    locks = list((Path(workdir) / ".snakemake" / "locks").glob("*.lock"))
+    if not locks:
+        return
+    live = _snakemake_processes(workdir)
+    if live:
+        raise ConfigError(f"another run is working in {workdir} (Snakemake pid {', '.join(map(str, live))}); "
+                          "wait for it to finish or stop it with Ctrl-C")
+    raise ConfigError(f"a killed run left a stale lock in {Path(workdir) / '.snakemake' / 'locks'} and no "
+                      "Snakemake process works here; clear it with `replicate -- --unlock`, then rerun")
+
+
+def run_forwarding_signals(cmd):
+    """Run ``cmd`` in its own process group and forward SIGINT/SIGTERM to it, so that Snakemake
+    shuts down by itself (releasing its lock, marking incomplete jobs) instead of being killed."""
+    import signal
+    proc = subprocess.Popen(cmd, process_group=0)  # Ctrl-C reaches the wrapper only; it forwards once
+
+    def forward(signum, frame):
+        try:
+            os.killpg(proc.pid, signum)
+        except ProcessLookupError:
+            pass
+
+    previous = {s: signal.signal(s, forward) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        while True:
+            try:
+                return proc.wait()
+            except InterruptedError:
+                continue
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+
+
 def run_main(args, workdir):
     """``replicate [run]``: validate the configuration, then run Snakemake; returns its status."""
     own, extra = _split_extra(args)
@@ -256,12 +324,15 @@ def run_main(args, workdir):
     # atomically, so rerunning those jobs is always safe: resume without asking.
     if "--rerun-incomplete" not in extra and "--ri" not in extra:
         snake.append("--rerun-incomplete")
+    check_registry()
+    if not ns.dry_run and "--unlock" not in extra:
+        check_lock(workdir)
     with tempfile.TemporaryDirectory(prefix="replicate-") as tmp:
         cfg_path = Path(tmp) / "config.yaml"
         cfg_path.write_text(yaml.safe_dump(config, sort_keys=True))
         cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(base / "Snakefile"),
                "--directory", str(workdir), "--configfile", str(cfg_path)] + snake + extra
-        status = subprocess.call(cmd)
+        status = run_forwarding_signals(cmd)
     report = workdir / "report" / "index.html"
     if status == 0 and not ns.dry_run and report.is_file():
         print(f"Report: {report}")

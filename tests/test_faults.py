@@ -53,3 +53,57 @@ def test_interrupted_run_resumes_to_the_same_results(tmp_path, fast_run):
     a = pd.read_csv(ref_dir / "results" / "claims.csv", keep_default_na=False)[keep]
     b = pd.read_csv(tmp_path / "results" / "claims.csv", keep_default_na=False)[keep]
     pd.testing.assert_frame_equal(a.reset_index(drop=True), b.reset_index(drop=True))
+
+
+@pytest.mark.slow
+def test_killed_run_leaves_a_stale_lock_that_replicate_names_then_resumes(tmp_path, fast_run):
+    """SIGKILL to every process of a run: the next `replicate` says the lock is stale and how to
+    clear it (exit 2, one line); after `replicate -- --unlock` a rerun gives the clean run's claims."""
+    import os
+    ref_dir, cfg, _, _, ref = fast_run
+    assert ref.returncode == 0
+    cmd = [sys.executable, "-m", "replication.cli", "--configfile", str(cfg), "--cores", "2"]
+    proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    deadline = time.time() + 120
+    while time.time() < deadline and not (tmp_path / "results" / "plants" / "quantities.csv").exists():
+        time.sleep(0.2)
+    import psutil
+    victims = [proc.pid] + [c.pid for c in psutil.Process(proc.pid).children(recursive=True)]
+    for pid in victims:
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    proc.wait(timeout=60)
+    psutil.wait_procs([psutil.Process(p) for p in victims if psutil.pid_exists(p)], timeout=30)
+    assert list((tmp_path / ".snakemake" / "locks").glob("*.lock")), "the kill left no lock to detect"
+    again = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    lines = [line for line in again.stderr.splitlines() if line.strip()]
+    assert again.returncode == 2 and len(lines) == 1 and "stale lock" in lines[0] and "--unlock" in lines[0], \
+        again.stderr
+    unlock = subprocess.run(cmd + ["--", "--unlock"], cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert unlock.returncode == 0, unlock.stderr[-2000:]
+    resumed = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=1200)
+    assert resumed.returncode == 0, resumed.stdout[-2000:] + resumed.stderr[-2000:]
+    keep = ["id", "reading", "status", "replicated"]
+    a = pd.read_csv(ref_dir / "results" / "claims.csv", keep_default_na=False)[keep]
+    b = pd.read_csv(tmp_path / "results" / "claims.csv", keep_default_na=False)[keep]
+    pd.testing.assert_frame_equal(a.reset_index(drop=True), b.reset_index(drop=True))
+
+
+def test_registry_errors_are_found_before_anything_runs(tmp_path):
+    """An unknown stage (a typo) is an error naming the entry and its line, not a silent `pending`."""
+    from replication.claims.registry import REGISTRY_PATH
+    from replication.cli import check_registry
+    from replication.errors import ConfigError
+    text = REGISTRY_PATH.read_text(encoding="utf-8")
+    assert "stage: modal\n" in text
+    bad = tmp_path / "registry.yaml"
+    bad.write_text(text.replace("stage: modal\n", "stage: modall\n", 1), encoding="utf-8")
+    line = text[:text.index("stage: modal\n")].count("\n") + 1
+    with pytest.raises(ConfigError, match=r"stage: expected one of .*got 'modall'") as exc:
+        check_registry(bad)
+    entry_line = int(str(exc.value).split("(line ")[1].split(")")[0])
+    assert entry_line < line                                    # the entry's first line, above its stage field
+    check_registry(REGISTRY_PATH)                               # the package registry passes
