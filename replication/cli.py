@@ -156,6 +156,7 @@ def _build_revision(spec, repo, configfile):
             raise ConfigError(f"diff: building revision {spec!r} ({sha[:12]}) failed with exit status {status}; "
                               f"its log is {log}")
         print(f"replicate diff: built {spec} ({sha[:12]}) in {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+        log.unlink()
         return read_claims(Path(tmp) / "results")
     finally:
         subprocess.run(["git", "-C", str(repo), "worktree", "remove", "--force", tmp], capture_output=True)
