@@ -8,7 +8,8 @@ from replication.errors import ParameterError
 from replication.model.modal import modal_model
 from replication.model.plant import (PlantParameters, characteristic_polynomial, corner_plants, freqresp,
                                freqresp_many, inv_stack, physical_from_parameters, physical_plant, plant_ss, plant_tf, poles,
-                               scaled_plant, stability_class)
+                               scaled_plant)
+from replication.robust.lti import STABILITY_TOL, is_stable, on_imaginary_axis, stability_class
 
 from .conftest import PAPER
 
@@ -50,6 +51,23 @@ def test_undamped_plant_is_marginal_damped_is_stable():
     damped = PlantParameters(PRINTED.beta, PRINTED.eta, PRINTED.omega, zeta=0.01)
     assert stability_class(poles(damped)) == "stable"
     assert stability_class([1e-3 + 1j, -1]) == "unstable"
+
+
+def test_one_stability_predicate_is_scale_aware():
+    """|Re p| <= STABILITY_TOL max(1, |p|) is on the axis: relative above 1 rad/s, absolute below."""
+    tol = STABILITY_TOL
+    assert stability_class([-0.5 * tol * 1e4 + 1e4j]) == "marginal"     # within tol |p| of the axis
+    assert stability_class([-2 * tol * 1e4 + 1e4j]) == "stable"
+    assert stability_class([-0.5 * tol]) == "marginal"                 # |p| < 1: absolute band
+    assert stability_class([-2 * tol]) == "stable"
+    assert stability_class([2 * tol * 1e4 + 1e4j, -1]) == "unstable"
+    assert stability_class([]) == "stable"
+    p = np.array([-0.5 * tol * 1e4 + 1e4j, -1.0, 1j, -2 * tol])
+    np.testing.assert_array_equal(on_imaginary_axis(p), [True, False, True, False])
+    # is_stable: the same predicate; strict Re p < 0 by default (the H-infinity layer's test)
+    near = control.ss([[-0.5 * tol]], [[1.0]], [[1.0]], [[0.0]])
+    assert is_stable(near) and not is_stable(near, tol=tol)
+    assert not is_stable(control.ss([[0.0]], [[1.0]], [[1.0]], [[0.0]]))
 
 
 def test_three_mode_tf_matches_inverse():

@@ -10,6 +10,7 @@ import control
 import numpy as np
 from scipy.optimize import minimize
 
+from ..robust.lti import is_stable
 from .timeresp import simulate
 
 #: Derivative filter pole [rad/s].
@@ -72,7 +73,7 @@ def pid_loop(P_theta, kp, ki, kd):
 
 def itae_and_torque(P_theta, gains, theta_d, t):
     sys = pid_loop(P_theta, *gains)
-    stable = bool(np.max(np.linalg.eigvals(sys.A).real) < 0)
+    stable = is_stable(sys)
     if not stable:
         return np.inf, np.inf, False, None
     y = simulate(sys, t, np.full((1, t.size), theta_d))

@@ -6,7 +6,7 @@ import control
 import numpy as np
 import scipy.linalg
 
-from ..model.plant import stability_class
+from ..robust.lti import stability_class
 from .loops import closed_loop_maps, closed_loop_poles
 
 #: Simulation horizon [s] and number of samples of the step responses.

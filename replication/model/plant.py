@@ -175,27 +175,6 @@ def poles(params):
     return np.linalg.eigvals(plant_ss(params).A)
 
 
-def stability_class(pole_values, tol=1e-9):
-    """``"stable"``, ``"marginal"`` or ``"unstable"`` from pole locations.
-
-    Parameters
-    ----------
-    pole_values : array_like
-        Poles (complex).
-    tol : float
-        A pole with |Re p| <= tol * max(1, |p|) counts as on the imaginary axis.
-    """
-    p = np.asarray(pole_values, dtype=complex)
-    if p.size == 0:
-        return "stable"
-    scale = tol * np.maximum(1.0, np.abs(p))
-    if np.any(p.real > scale):
-        return "unstable"
-    if np.any(np.abs(p.real) <= scale):
-        return "marginal"
-    return "stable"
-
-
 CORNER_NAMES = ("beta", "eta", "omega")
 
 

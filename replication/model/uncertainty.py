@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ParameterError
+from ..robust.lti import STABILITY_TOL, on_imaginary_axis
 from .plant import freqresp, freqresp_many, polynomial_matrix, poles
 
 RELATIVE_ERROR_FORMS = ("elementwise", "sigma")
@@ -121,7 +122,7 @@ def relative_errors(nominal, perturbed, omega, form="elementwise", responses=Non
     return sigma_max_stack(E)[:, None, None, :]
 
 
-def unbounded_frequencies(nominal, perturbed, tol=1e-9):
+def unbounded_frequencies(nominal, perturbed, tol=STABILITY_TOL):
     """Frequencies where some relative error is infinite for an undamped model.
 
     A perturbed plant with a pole on the imaginary axis that the nominal plant
@@ -137,7 +138,7 @@ def unbounded_frequencies(nominal, perturbed, tol=1e-9):
     out = set()
     for p in perturbed:
         for q in poles(p):
-            on_axis = abs(q.real) <= tol * max(1.0, abs(q))
+            on_axis = bool(on_imaginary_axis(q, tol))
             shared = np.any(np.abs(nom - q) <= 1e-9 * max(1.0, abs(q)))
             if on_axis and not shared and q.imag > 0:
                 out.add(round(float(q.imag), 9))

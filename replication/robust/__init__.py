@@ -8,7 +8,8 @@ SLICOT's: u = K y, closed loop F_L(P, K) (App. A of the paper).
 from .dk import MusynResult, musyn
 from .fitmag import MagnitudeFit, fit_magnitude
 from .hinf import HinfError, HinfResult, hinfsyn
-from .lti import freqresp, hinfnorm, invariant_zeros, is_stable, lft_lower, lft_upper
+from .lti import (STABILITY_TOL, freqresp, hinfnorm, invariant_zeros, is_stable, lft_lower, lft_upper,
+                  on_imaginary_axis, stability_class)
 from .mu import MuResult, mussv
 from .reduce import ReductionResult, reduce
 from .structure import Block, BlockStructure
@@ -16,7 +17,7 @@ from .ucover import UcoverResult, relative_error, ucover
 
 lft = lft_lower
 
-__all__ = ["Block", "BlockStructure", "HinfError", "HinfResult", "MagnitudeFit", "MuResult",
+__all__ = ["STABILITY_TOL", "Block", "BlockStructure", "HinfError", "HinfResult", "MagnitudeFit", "MuResult",
            "MusynResult", "ReductionResult", "UcoverResult", "fit_magnitude", "freqresp", "hinfnorm",
            "hinfsyn", "invariant_zeros", "is_stable", "lft", "lft_lower", "lft_upper", "musyn",
-           "mussv", "reduce", "relative_error", "ucover"]
+           "mussv", "on_imaginary_axis", "reduce", "relative_error", "stability_class", "ucover"]

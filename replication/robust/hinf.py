@@ -12,7 +12,7 @@ import numpy as np
 import scipy.linalg
 import slycot
 
-from .lti import hinfnorm, invariant_zeros, is_stable, lft_lower, ssdata
+from .lti import hinfnorm, invariant_zeros, is_stable, lft_lower, ssdata, stability_class
 
 
 class HinfError(ValueError):
@@ -61,7 +61,7 @@ def _check_assumptions(A, B1, B2, C1, C2, D12, D21, tol):
         lam, W, V = scipy.linalg.eig(A, left=True, right=True)
         nb, nc = max(np.linalg.norm(B2), 1e-300), max(np.linalg.norm(C2), 1e-300)
         for k, l in enumerate(lam):
-            if l.real < -tol * max(1.0, abs(l)):
+            if stability_class([l], tol) == "stable":
                 continue
             w, v = W[:, k] / np.linalg.norm(W[:, k]), V[:, k] / np.linalg.norm(V[:, k])
             if np.linalg.norm(np.conj(w) @ B2) <= 1e-9 * nb:

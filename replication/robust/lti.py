@@ -138,10 +138,74 @@ def lft_upper(P, Delta, n_out=None, n_in=None):
     return out[..., 0] if single else out
 
 
+#: Relative tolerance of the one stability predicate of the package: a pole p with
+#: |Re p| <= STABILITY_TOL * max(1, |p|) counts as on the imaginary axis.
+STABILITY_TOL = 1e-9
+
+
+def on_imaginary_axis(poles, tol=STABILITY_TOL):
+    """Mask of the poles with |Re p| <= tol * max(1, |p|) (scale-aware: relative to |p|
+    above 1 rad/s, absolute below).
+
+    Parameters
+    ----------
+    poles : array_like
+        Poles (complex), continuous time.
+    tol : float
+        Relative tolerance; :data:`STABILITY_TOL` unless a caller states another.
+
+    Returns
+    -------
+    numpy.ndarray of bool
+    """
+    p = np.asarray(poles, dtype=complex)
+    return np.abs(p.real) <= tol * np.maximum(1.0, np.abs(p))
+
+
+def stability_class(poles, tol=STABILITY_TOL):
+    """``"stable"``, ``"marginal"`` or ``"unstable"`` from pole locations (continuous time).
+
+    Parameters
+    ----------
+    poles : array_like
+        Poles (complex).
+    tol : float
+        A pole with |Re p| <= tol * max(1, |p|) is on the imaginary axis
+        (:func:`on_imaginary_axis`).
+
+    Returns
+    -------
+    str
+        ``"unstable"`` if some pole has Re p > tol * max(1, |p|); otherwise ``"marginal"``
+        if some pole is on the axis; otherwise (every Re p < -tol * max(1, |p|), or no poles)
+        ``"stable"``.
+    """
+    p = np.asarray(poles, dtype=complex)
+    if p.size == 0:
+        return "stable"
+    if np.any(p.real > tol * np.maximum(1.0, np.abs(p))):
+        return "unstable"
+    if np.any(on_imaginary_axis(p, tol)):
+        return "marginal"
+    return "stable"
+
+
 def is_stable(sys, tol=0.0):
-    """True when every pole has real part < -tol (continuous time)."""
+    """True when :func:`stability_class` of the poles of ``sys`` (eigenvalues of its A) is ``"stable"``.
+
+    Parameters
+    ----------
+    sys : control.LTI
+    tol : float
+        Relative tolerance of :func:`stability_class`. The default 0 is the strict test
+        Re p < 0 that the H-infinity layer (``hinfsyn``, ``hinfnorm``) and the PID search use.
+        With :data:`STABILITY_TOL` instead, the workflow's replicated values change (``dk.order``
+        and ``fig15.reduction`` of the computed-parameter, zeta = 0, ucover-weight reading become
+        undefined; two ``pid.gains`` at zeta = 0.02 move by about 1 %), so the strict test is
+        kept here, stated, until that change is decided on its own.
+    """
     A = ssdata(sys)[0]
-    return bool(A.size == 0 or np.max(np.linalg.eigvals(A).real) < -tol)
+    return A.size == 0 or stability_class(np.linalg.eigvals(A), tol) == "stable"
 
 
 def hinfnorm(sys, tol=1e-10):

@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 
 from ..analysis.controllers import order_analysis
-from ..model.plant import stability_class
+from ..robust.lti import stability_class
 from ..tables import quantities_frame, quantity_row
 from .chain import published_controllers
 

@@ -8,7 +8,7 @@ from ..analysis.frequency import closed_loop_frequency_data
 from ..analysis.loops import closed_loop_poles, loop_plant
 from ..analysis.montecarlo import draw_plants
 from ..analysis.timeresp import responses
-from ..model.plant import stability_class
+from ..robust.lti import stability_class
 from ..claims.readings import MODAL_AXES, baseline
 from ..claims.registry import entry
 from .chain import arm_geometry, nominal, published_controllers, weights

@@ -7,9 +7,8 @@ import pandas as pd
 
 from ..analysis.frequency import closed_loop_frequency_data, mu_grid, n_matrix, weight_limit
 from ..analysis.loops import closed_loop_poles, loop_plant
-from ..model.plant import stability_class
 from ..claims.readings import axis_values, downstream_plant_readings, is_literal
-from ..robust import mussv
+from ..robust import mussv, stability_class
 from ..tables import quantities_frame, quantity_row
 from .chain import arm_geometry, nominal, published_controllers, weights
 

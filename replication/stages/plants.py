@@ -4,8 +4,8 @@ plants of Eq. 37 under every plant reading."""
 import numpy as np
 import pandas as pd
 
-from ..model.plant import (PlantParameters, corner_plants, freqresp, plant_ss, plant_tf, poles,
-                     stability_class)
+from ..model.plant import PlantParameters, corner_plants, freqresp, plant_ss, plant_tf, poles
+from ..robust.lti import on_imaginary_axis, stability_class
 from ..claims.readings import MODAL_AXES, PLANT_AXES, axis_values, plant_readings
 from ..tables import quantities_frame, quantity_row, select
 from . import paper
@@ -56,7 +56,7 @@ def compute(config, coefficients, registry=None):
         G = nominal_plant(r, coefficients, registry)
         p = poles(G)
         cls = stability_class(p)
-        on_axis = p[np.abs(p.real) <= 1e-9 * np.maximum(1, np.abs(p))]
+        on_axis = p[on_imaginary_axis(p)]
         ev = (f"poles {', '.join(f'{q.real:.3g}{q.imag:+.4g}j' for q in sorted(p, key=lambda q: q.imag) if q.imag >= 0)}"
               f"; max Re = {p.real.max():.3g}; {len(on_axis)} on the imaginary axis")
         rows.append(quantity_row("G_stability", cls, r, evidence=ev))

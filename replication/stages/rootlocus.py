@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 
 from ..analysis.controllers import g_star, siso_entry
-from ..model.plant import stability_class
+from ..robust.lti import stability_class
 from ..claims.readings import axis_values, downstream_plant_readings, is_literal
 from ..analysis.rootlocus import root_locus
 from ..tables import quantities_frame, quantity_row

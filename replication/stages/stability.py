@@ -7,7 +7,7 @@ import numpy as np
 import pandas as pd
 
 from ..analysis.loops import closed_loop_maps, closed_loop_poles, loop_plant
-from ..model.plant import stability_class
+from ..robust.lti import stability_class
 from ..claims.readings import axis_values, downstream_plant_readings
 from ..tables import quantities_frame, quantity_row
 from .chain import arm_geometry, nominal, perturbed, published_controllers
