@@ -19,6 +19,18 @@ include: "workflow/rules/claims.smk"
 include: "workflow/rules/report.smk"
 
 
+def every_output():
+    """Every file a rule writes (wildcard outputs through the rules that gather them): all of
+    them are targets, so a deleted or failed table is rebuilt, never left out of a run that
+    reports success."""
+    files = []
+    for r in workflow.rules:
+        if r.name != "all":
+            files += [str(f) for f in r.output if not r.wildcard_names]
+    return sorted(set(files))
+
+
 rule all:
     input:
         "report/index.html",
+        every_output(),
