@@ -37,7 +37,7 @@ from pathlib import Path
 
 import yaml
 
-from .config import load_config
+from .config import load_config, parse_yaml
 from .errors import ConfigError
 
 USAGE = __doc__
@@ -71,7 +71,7 @@ def _key_value(text):
         raise argparse.ArgumentTypeError(f"expected KEY=VALUE, got {text!r}")
     key, value = text.split("=", 1)
     try:
-        return key, yaml.safe_load(value)
+        return key, parse_yaml(value)
     except yaml.YAMLError as exc:
         raise argparse.ArgumentTypeError(f"{key}: value {value!r} is not valid YAML "
                                          f"({str(exc).splitlines()[0]})") from None
@@ -330,7 +330,7 @@ def run_main(args, workdir):
         check_lock(workdir)
     with tempfile.TemporaryDirectory(prefix="replicate-") as tmp:
         cfg_path = Path(tmp) / "config.yaml"
-        cfg_path.write_text(yaml.safe_dump(config, sort_keys=True))
+        cfg_path.write_text(yaml.safe_dump(config, sort_keys=False))
         cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(base / "Snakefile"),
                "--directory", str(workdir), "--configfile", str(cfg_path)] + snake + extra
         status = run_forwarding_signals(cmd)

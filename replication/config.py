@@ -4,6 +4,8 @@ Errors are one line naming the key, the allowed values and the value given.
 """
 
 import copy
+import math
+import re
 from pathlib import Path
 
 import jsonschema
@@ -12,6 +14,22 @@ import yaml
 from .errors import ConfigError
 
 SCHEMA_PATH = Path(__file__).with_name("config.schema.yaml")
+
+
+class ConfigLoader(yaml.SafeLoader):
+    """YAML loader for configuration: numbers as YAML 1.2 reads them (``3e-1``, ``1e3``
+    are floats, not strings, as PyYAML's YAML 1.1 resolver would have them)."""
+
+
+ConfigLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+    list("-+0123456789"))
+
+
+def parse_yaml(text):
+    """Parse configuration YAML text with :class:`ConfigLoader`."""
+    return yaml.load(text, Loader=ConfigLoader)  # noqa: S506 - a SafeLoader subclass
 
 
 def load_schema():
@@ -55,6 +73,43 @@ def _describe(error):
     return f"config key '{path}': {error.message}"
 
 
+def _canonical(value, schema):
+    """``value`` with every mapping's keys in the schema's order: equivalent configurations
+    (reordered, or defaults written out) are equal, key order included, so the parameters
+    Snakemake compares between runs do not change."""
+    props = schema.get("properties")
+    if isinstance(value, dict) and props:
+        return {k: _canonical(value[k], props[k]) for k in props if k in value}
+    return value
+
+
+def _check_finite(node, path):
+    """NaN and infinities are never a valid setting (JSON Schema bounds let NaN through)."""
+    if isinstance(node, dict):
+        for k, v in node.items():
+            _check_finite(v, f"{path}.{k}" if path else str(k))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            _check_finite(v, f"{path}[{i}]")
+    elif isinstance(node, float) and not math.isfinite(node):
+        raise ConfigError(f"config key '{path}': expected a finite number, got {node!r}")
+
+
+def _check_ranges(node, path):
+    """Every ``X_min``/``X_max`` pair (``w_min``/``w_max`` of each grid) must satisfy min < max."""
+    if not isinstance(node, dict):
+        return
+    for key, value in node.items():
+        if key.endswith("_min") and f"{key[:-4]}_max" in node:
+            hi = f"{key[:-4]}_max"
+            lo_v, hi_v = value, node[hi]
+            if isinstance(lo_v, (int, float)) and isinstance(hi_v, (int, float)) and not lo_v < hi_v:
+                where = f"{path}." if path else ""
+                raise ConfigError(f"config key '{where}{hi}': expected a value > {where}{key} = {lo_v!r}, "
+                                  f"got {hi_v!r}")
+        _check_ranges(value, f"{path}.{key}" if path else key)
+
+
 def validate_config(config):
     """Fill defaults into a copy of ``config`` and validate it.
 
@@ -78,12 +133,11 @@ def validate_config(config):
     filled = _fill_defaults(copy.deepcopy(config or {}), schema)
     validator = jsonschema.Draft202012Validator(schema)
     errors = sorted(validator.iter_errors(filled), key=lambda e: list(map(str, e.absolute_path)))
+    _check_finite(config or {}, "")
     if errors:
         raise ConfigError(_describe(errors[0]))
-    g = filled["grid"]
-    if not g["w_min"] < g["w_max"]:
-        raise ConfigError(f"config key 'grid.w_max': expected a value > grid.w_min = {g['w_min']}, "
-                          f"got {g['w_max']!r}")
+    _check_ranges(filled, "")
+    filled = _canonical(filled, schema)
     filled["readings"]["damping"] = [float(z) for z in filled["readings"]["damping"]]
     return filled
 
@@ -105,9 +159,11 @@ def load_config(path=None, overrides=None):
     config = {}
     if path is not None:
         try:
-            config = yaml.safe_load(Path(path).read_text(encoding="utf-8")) or {}
-        except FileNotFoundError:
+            config = parse_yaml(Path(path).read_text(encoding="utf-8")) or {}
+        except (FileNotFoundError, IsADirectoryError, NotADirectoryError):
             raise ConfigError(f"config file: expected an existing file, got {str(path)!r}") from None
+        except UnicodeDecodeError as exc:
+            raise ConfigError(f"config file {path}: not UTF-8 text ({exc.reason})") from None
         except yaml.YAMLError as exc:
             raise ConfigError(f"config file {path}: not valid YAML ({str(exc).splitlines()[0]})") from None
     for dotted, value in (overrides or {}).items():

@@ -109,7 +109,7 @@ properties:
         default: null
       uncertainty_box:
         type: [number, "null"]
-        minimum: 0
+        exclusiveMinimum: 0
         exclusiveMaximum: 1
         description: Relative half-width of the box of Eq. 37 (0.25 = +-25 %); null takes the paper's.
         default: null

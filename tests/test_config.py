@@ -1,11 +1,16 @@
 """Configuration validation: defaults, one-line errors naming the key."""
 
+import math
+from pathlib import Path
+
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
 from replication.config import load_config, validate_config
 from replication.errors import ConfigError
+
+REPO = Path(__file__).resolve().parent.parent
 
 
 def test_defaults_fill_every_key():
@@ -50,11 +55,45 @@ def test_load_config_file_and_overrides(tmp_path):
         load_config(f)
 
 
-@given(m=st.floats(allow_nan=False, allow_infinity=False), box=st.floats(allow_nan=False, allow_infinity=False))
+@given(m=st.floats(), box=st.floats())
 def test_ranges_property(m, box):
+    """Any float, NaN and infinities included: accepted exactly inside the stated ranges
+    (payload mass > 0, box in (0, 1); a zero-width box is no uncertainty and is rejected)."""
     cfg = {"model": {"payload_mass": m, "uncertainty_box": box}}
-    if m > 0 and 0 <= box < 1:
+    if math.isfinite(m) and math.isfinite(box) and m > 0 and 0 < box < 1:
         assert validate_config(cfg)["model"]["payload_mass"] == m
     else:
         with pytest.raises(ConfigError):
             validate_config(cfg)
+
+
+@given(lo=st.floats(), hi=st.floats(), section=st.sampled_from(["grid", "mu_grid"]))
+def test_every_frequency_range_must_be_increasing_and_finite(lo, hi, section):
+    cfg = {section: {"w_min": lo, "w_max": hi}}
+    if math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi:
+        assert validate_config(cfg)[section]["w_min"] == lo
+    else:
+        with pytest.raises(ConfigError, match=rf"{section}\.w_m(in|ax)"):
+            validate_config(cfg)
+
+
+@pytest.mark.parametrize("text, value", [("3e-1", 0.3), ("1e3", 1000.0), ("2.5E-2", 0.025), ("-1e-1", -0.1),
+                                         ("0.3", 0.3), ("3", 3), ("3e", "3e"), ("e3", "e3")])
+def test_numbers_parse_as_yaml_1_2_reads_them(text, value):
+    from replication.config import parse_yaml
+    got = parse_yaml(f"x: {text}")["x"]
+    assert got == value and type(got) is type(value)
+
+
+def test_equivalent_configurations_are_identical_key_order_included(tmp_path):
+    import yaml
+    full = load_config(REPO / "config" / "config.yaml")
+    empty = tmp_path / "empty.yaml"
+    empty.write_text("")
+    raw = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    reordered = tmp_path / "reordered.yaml"
+    reordered.write_text(yaml.safe_dump({k: (dict(reversed(list(v.items()))) if isinstance(v, dict) else v)
+                                         for k, v in reversed(list(raw.items()))}, sort_keys=False))
+    for other in (load_config(empty), load_config(reordered)):
+        assert other == full
+        assert yaml.safe_dump(other, sort_keys=False) == yaml.safe_dump(full, sort_keys=False)
