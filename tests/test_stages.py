@@ -1,0 +1,619 @@
+"""Each stage's ``compute`` on the fast configuration, against closed forms and independent constructions.
+
+Every expected value here is rebuilt from the paper's printed equations and numbers (typed in below
+from the paper, not read from the registry), with numpy, scipy and python-control; no expected value
+comes from this package. Stages are computed once per module; the upstream tables go through the
+stages' own CSV path (``write_table``/``read_table``), as in the workflow.
+
+Independent constructions used throughout:
+
+* the plant of Eq. 41 as polynomials (Eq. 20 for D(s)), and its minimal 4-state realisation from
+  Eq. 18 written as M Q'' + C Q' + K Q = u;
+* the controllers of Eqs. 40 and 44 as printed, realised minimally by Gilbert's method (one state
+  per rank of each pole's residue matrix);
+* the single-torque arm of Eqs. 9 and 13 (tau -> theta, y(l)) from its mass matrix;
+* closed loops by python-control's ``feedback``; stability from their eigenvalues.
+"""
+
+import itertools
+
+import control
+import numpy as np
+import pandas as pd
+import pytest
+from scipy.integrate import quad
+
+from replication.config import load_config
+from replication.tables import read_table, write_table
+
+from .conftest import REPO
+
+# ---------------------------------------------------------------------------------------------
+# The paper's printed data (Sec. 2, Sec. 4, Eqs. 31-40, 44), typed in from the paper.
+# ---------------------------------------------------------------------------------------------
+LAMBDA_PRINTED = (1.88, 4.69, 7.85)                      # Sec. 2, after Eq. 6
+SECTION_M = (1.0, 0.030, 0.0025)                         # 1000 x 30 x 2.5 mm^3
+E, I_PRINTED, RHO, J_B, J_TOT, M_P = 210e9, 39.1e-12, 0.585, 0.195, 0.39, 0.25
+BETA, ETA, OMEGA = (1.15, 2.68), (0.83, -0.45), (10.2, 104.1)     # Eqs. 31-36
+BOX = 0.25                                                # Eq. 37
+PERTURBED = dict(beta=1.2, eta=0.8, omega=1.0)            # Sec. 4.2 (Fig. 7) and Sec. 4.3 (Fig. 11)
+THETA_D = np.deg2rad(35.0)                                # Sec. 4.3
+RISE_TIME = 1.5                                           # Sec. 4.2, "rise time of about 1.5 s"
+K40_DEN = (-0.005, -0.14)                                 # Eq. 40
+K40_NUM = ((0.24, 0.25), (0.51, 0.59))                    # entries s + a_ij
+K44_DEN = (-0.005, -0.14, -10.0)                          # Eq. 44
+K44_EXTRA = (16.0, 1200.0)                                # column j multiplied by s^2 + c_j
+#: Textbook roots of 1 + cos(l) cosh(l) = 0 (e.g. Blevins, Formulas for natural frequency, Table 8-1).
+LAMBDA_TEXTBOOK = (1.87510407, 4.69409113, 7.85475744)
+STABILITY_TOL = 1e-9      # the tables' stated classification: |Re p| <= 1e-9 max(1, |p|) is on the axis
+
+
+# ---------------------------------------------------------------------------------------------
+# Independent constructions
+# ---------------------------------------------------------------------------------------------
+def classify(poles):
+    p = np.asarray(poles, dtype=complex)
+    scale = STABILITY_TOL * np.maximum(1.0, np.abs(p))
+    if np.any(p.real > scale):
+        return "unstable"
+    return "marginal" if np.any(np.abs(p.real) <= scale) else "stable"
+
+
+def eq41_polynomials(beta, eta, omega, zeta=0.0):
+    """Numerator polynomials N_ij and D(s) of Eqs. 41 and 20 (damping as beta_i (s^2 + 2 zeta w_i s + w_i^2))."""
+    b1, b2 = beta
+    e1, e2 = eta
+    w1, w2 = omega
+    a1 = np.array([b1 + e1, 2 * zeta * b1 * w1, b1 * w1 ** 2])
+    a2 = np.array([b2 + e2, 2 * zeta * b2 * w2, b2 * w2 ** 2])
+    num = [[a2, np.array([-e2, 0.0, 0.0])], [np.array([-e1, 0.0, 0.0]), a1]]
+    den = np.polysub(np.polymul(a1, a2), np.array([e1 * e2, 0, 0, 0, 0]))
+    return num, den
+
+
+def eq41_at(beta, eta, omega, zeta, s):
+    num, den = eq41_polynomials(beta, eta, omega, zeta)
+    d = np.polyval(den, s)
+    return np.array([[np.polyval(num[i][j], s) / d for j in range(2)] for i in range(2)])
+
+
+def plant_state_space(beta, eta, omega, zeta=0.0):
+    """Eq. 18 as M Q'' + C Q' + K Q = u (u: the two right-hand sides), outputs Q: 4 states."""
+    beta, eta, omega = (np.asarray(v, dtype=float) for v in (beta, eta, omega))
+    M = np.diag(beta) + np.outer(np.ones(2), eta)
+    C = np.diag(2 * zeta * beta * omega)
+    K = np.diag(beta * omega ** 2)
+    Mi = np.linalg.inv(M)
+    A = np.block([[np.zeros((2, 2)), np.eye(2)], [-Mi @ K, -Mi @ C]])
+    return control.ss(A, np.vstack([np.zeros((2, 2)), Mi]), np.hstack([np.eye(2), np.zeros((2, 2))]),
+                      np.zeros((2, 2)))
+
+
+def arm_state_space(beta, eta, omega, zeta, J, phi_tip):
+    """Eqs. 9 and 13 with alpha*_i = J / beta_i, gamma_i = eta_i / J (Eqs. 16-17): tau -> [theta, y(l)]."""
+    beta, eta, omega, phi_tip = (np.asarray(v, dtype=float) for v in (beta, eta, omega, phi_tip))
+    alpha, gamma = J / beta, eta / J
+    # [theta, q1, q2]'' rows: theta'' + sum gamma_i q_i'' = tau / J; q_i'' - alpha_i theta'' + ... = 0
+    M = np.array([[1.0, gamma[0], gamma[1]], [-alpha[0], 1.0, 0.0], [-alpha[1], 0.0, 1.0]])
+    Kq = np.diag([0.0, omega[0] ** 2, omega[1] ** 2])
+    Cq = np.diag([0.0, 2 * zeta * omega[0], 2 * zeta * omega[1]])
+    Mi = np.linalg.inv(M)
+    A = np.block([[np.zeros((3, 3)), np.eye(3)], [-Mi @ Kq, -Mi @ Cq]])
+    B = np.vstack([np.zeros((3, 1)), Mi @ np.array([[1.0 / J], [0.0], [0.0]])])
+    Cout = np.array([[1.0, 0, 0, 0, 0, 0], [0.0, phi_tip[0], phi_tip[1], 0, 0, 0]])
+    return control.ss(A, B, Cout, np.zeros((2, 1)))
+
+
+def arm_transfer_at(beta, eta, omega, zeta, J, phi_tip, s):
+    """theta/tau and y(l)/tau of Eqs. 9 and 13 solved by hand:
+    theta/tau = prod d_i / (J s^2 Delta), y/tau = sum phi_i alpha_i prod_{j!=i} d_j / (J Delta),
+    d_i = s^2 + 2 zeta w_i s + w_i^2, Delta = prod d_i + sum (eta_i/beta_i) s^2 prod_{j!=i} d_j."""
+    d = [s ** 2 + 2 * zeta * w * s + w ** 2 for w in omega]
+    delta = d[0] * d[1] + (eta[0] / beta[0]) * s ** 2 * d[1] + (eta[1] / beta[1]) * s ** 2 * d[0]
+    alpha = [J / b for b in beta]
+    th = d[0] * d[1] / (J * s ** 2 * delta)
+    y = (phi_tip[0] * alpha[0] * d[1] + phi_tip[1] * alpha[1] * d[0]) / (J * delta)
+    return np.array([th, y])
+
+
+def eq40_at(s):
+    den = (s - K40_DEN[0]) * (s - K40_DEN[1])
+    return np.array([[(s + a) / den for a in row] for row in K40_NUM])
+
+
+def eq44_at(s):
+    den = (s - K44_DEN[0]) * (s - K44_DEN[1]) * (s - K44_DEN[2])
+    return np.array([[(s + K40_NUM[i][j]) * (s ** 2 + K44_EXTRA[j]) / den for j in range(2)] for i in range(2)])
+
+
+def gilbert(numerator, poles, D):
+    """Minimal realisation of K(s) = D + sum_p R_p / (s - p) (distinct real poles) by Gilbert's method:
+    R_p = N(p) / prod_{q != p} (p - q) with N the numerator over the common denominator;
+    R_p = U S V^T gives one state per nonzero singular value."""
+    As, Bs, Cs = [], [], []
+    for p in poles:
+        R = numerator(p) / np.prod([p - q for q in poles if q != p])
+        U, S, Vt = np.linalg.svd(R)
+        r = int(np.sum(S > 1e-10 * S[0]))
+        As += [p] * r
+        Bs.append(np.diag(S[:r]) @ Vt[:r])
+        Cs.append(U[:, :r])
+    return control.ss(np.diag(As), np.vstack(Bs), np.hstack(Cs), np.asarray(D, dtype=float))
+
+
+def k40_numerator(s):
+    """Eq. 40 times its common denominator."""
+    return np.array([[s + a for a in row] for row in K40_NUM], dtype=float)
+
+
+def k44_numerator(s):
+    """Eq. 44 times its common denominator."""
+    return np.array([[(s + K40_NUM[i][j]) * (s ** 2 + K44_EXTRA[j]) for j in range(2)] for i in range(2)],
+                    dtype=float)
+
+
+def k40_ss():
+    return gilbert(k40_numerator, K40_DEN, np.zeros((2, 2)))
+
+
+def k44_ss():
+    return gilbert(k44_numerator, K44_DEN, np.ones((2, 2)))
+
+
+def closed_loop(G, K):
+    """u = K (r - y), y = G u: python-control feedback of G K with unity negative feedback (r -> y)."""
+    return control.feedback(control.ss(G) * control.ss(K), np.eye(G.noutputs), sign=-1)
+
+
+def loop_for(loop, beta, eta, omega, zeta, J, phi_tip):
+    if loop == "literal":
+        return plant_state_space(beta, eta, omega, zeta)
+    return arm_state_space(beta, eta, omega, zeta, J, phi_tip) * control.ss([], [], [], [[1.0, 1.0]])
+
+
+def assert_same_poles(got, want, rtol=1e-6):
+    got, want = np.asarray(got, dtype=complex), np.asarray(want, dtype=complex)
+    assert got.size == want.size, (got.size, want.size)
+    for p in want:
+        assert np.min(np.abs(got - p)) <= rtol * max(1.0, abs(p)), (p, got)
+
+
+# ---------------------------------------------------------------------------------------------
+# The stages, once per module
+# ---------------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def cfg():
+    return load_config(REPO / "config" / "fast.yaml")
+
+
+@pytest.fixture(scope="module")
+def csv_dir(tmp_path_factory):
+    return tmp_path_factory.mktemp("stage_tables")
+
+
+def _through_csv(df, folder, name):
+    write_table(df, folder / f"{name}.csv")
+    return read_table(folder / f"{name}.csv")
+
+
+@pytest.fixture(scope="module")
+def modal(cfg):
+    from replication.stages import modal as stage
+    return stage.compute(cfg)
+
+
+@pytest.fixture(scope="module")
+def coefficients(modal, csv_dir):
+    return _through_csv(modal["coefficients"], csv_dir, "coefficients")
+
+
+@pytest.fixture(scope="module")
+def plants(cfg, coefficients):
+    from replication.stages import plants as stage
+    return stage.compute(cfg, coefficients)
+
+
+@pytest.fixture(scope="module")
+def parameters(plants, csv_dir):
+    return _through_csv(plants["parameters"], csv_dir, "parameters")
+
+
+def _q(df, quantity, **axes):
+    sel = df[df["quantity"] == quantity]
+    for a, v in axes.items():
+        sel = sel[sel[a].astype(str) == str(v)]
+    return sel
+
+
+def _groups(df, axes):
+    axes = [a for a in axes if a in df.columns]
+    return df.groupby(axes, sort=False, dropna=False)
+
+
+PLANT_AXES = ("plant_parameters", "lambdas", "normalisation", "beam_data", "payload_term", "damping")
+MODAL_AXES = ("lambdas", "normalisation", "beam_data", "payload_term")
+
+
+def nominal_of(parameters, key):
+    """(beta, eta, omega, zeta) of plant 0 of a plant reading ``key`` (dict of axis text)."""
+    sel = parameters
+    for a, v in key.items():
+        sel = sel[sel[a].astype(str) == str(v)]
+    row = sel[sel["plant"] == 0].iloc[0]
+    return ((row["beta1"], row["beta2"]), (row["eta1"], row["eta2"]), (row["omega1"], row["omega2"]),
+            float(row["zeta"]))
+
+
+def geometry(key, coefficients):
+    """(J_tot, phi_i(l)) of a plant reading: printed J_tot and the closed form phi_i(1) = 2 (-1)^(i+1)
+    for printed parameters, the modal coefficients otherwise."""
+    if key["plant_parameters"] == "printed":
+        return J_TOT, (2.0, -2.0)
+    sel = coefficients
+    for a in MODAL_AXES:
+        sel = sel[sel[a].astype(str) == str(key[a])]
+    sel = sel.sort_values("mode")
+    return float(sel["J_tot"].iloc[0]), tuple(sel["phi_tip"])
+
+
+# ---------------------------------------------------------------------------------------------
+# modal
+# ---------------------------------------------------------------------------------------------
+def naive_shape(lam, x, length=1.0, A=1.0):
+    """Eq. 4 with Eq. 5 as printed (argument lambda x / l)."""
+    mu = (np.cosh(lam) + np.cos(lam)) / (np.sinh(lam) + np.sin(lam))
+    z = lam * x / length
+    return A * (np.cosh(z) - np.cos(z) - mu * (np.sinh(z) - np.sin(z)))
+
+
+def test_modal_lambda_roots_solve_the_frequency_equation(modal):
+    q = modal["quantities"]
+    roots = _q(q, "lambda_root").sort_values("index")["value"].to_numpy()
+    assert len(roots) == 3
+    for lam in roots:
+        assert abs(1 + np.cos(lam) * np.cosh(lam)) <= 1e-12 * np.cosh(lam)
+    np.testing.assert_allclose(roots, LAMBDA_TEXTBOOK, atol=5e-8)
+    # and they are the first three: exactly three sign changes of cos + 1/cosh on (0, 3 pi)
+    x = np.linspace(1e-3, 3 * np.pi - 1e-3, 200001)
+    f = np.cos(x) + 1 / np.cosh(x)
+    assert np.count_nonzero(np.diff(np.sign(f)) != 0) == 3
+
+
+def test_modal_coefficients_follow_eqs_4_to_17(modal):
+    """Every coefficient row recomputed by quadrature of Eq. 4 and the printed Eqs. 6, 10-12, 14, 16, 17."""
+    co = modal["coefficients"]
+    assert len(co) == 4                                     # lambdas {printed, exact} x 2 modes
+    for _, r in co.iterrows():
+        lam = LAMBDA_PRINTED[r["mode"] - 1] if r["lambdas"] == "printed" else LAMBDA_TEXTBOOK[r["mode"] - 1]
+        if r["lambdas"] == "printed":
+            assert r["lambda"] == lam
+        else:
+            assert r["lambda"] == pytest.approx(lam, abs=5e-8)
+            lam = r["lambda"]
+        l, rho, J, m_p = r["length"], r["rho"], r["J_tot"], r["m_p"]
+        assert (l, rho, J, m_p, r["E"]) == (1.0, RHO, J_TOT, M_P, E)
+        assert r["I"] == pytest.approx(I_PRINTED, rel=1e-12)
+        A = 1 / np.sqrt(l)                                  # closed_form: A_i = 1 for l = 1 m (Sec. 2)
+        assert r["A"] == pytest.approx(A, rel=1e-14)
+        phi = lambda x: naive_shape(lam, x, l, A)
+        i2 = quad(lambda x: phi(x) ** 2, 0, l, epsabs=1e-13)[0]
+        i1 = quad(phi, 0, l, epsabs=1e-13)[0]
+        ix = quad(lambda x: x * phi(x), 0, l, epsabs=1e-13)[0]
+        tip = phi(l)
+        Gamma = (m_p / rho) * tip * i1 / i2                 # Eq. 12 as printed
+        w_c = (lam / l) ** 2 * np.sqrt(r["E"] * r["I"] / rho)   # Eq. 6
+        alpha = ix / ((1 + Gamma) * i2)                     # Eq. 11
+        gamma = (rho * ix + m_p * l * tip) / J              # Eq. 14
+        want = {"int_phi2": i2, "int_phi": i1, "int_x_phi": ix, "phi_tip": tip, "Gamma": Gamma,
+                "omega_cantilever": w_c, "omega": w_c / np.sqrt(1 + Gamma),     # Eq. 10
+                "alpha": alpha, "gamma": gamma, "beta": J / alpha, "eta": J * gamma,   # Eqs. 16, 17
+                "A_eq7": 1 / np.sqrt(quad(lambda x: naive_shape(lam, x, l) ** 2, 0, l, epsabs=1e-13)[0])}
+        for k, v in want.items():
+            assert r[k] == pytest.approx(v, rel=1e-8), (r["lambdas"], r["mode"], k)
+        if r["lambdas"] == "exact":
+            # closed forms of the exact cantilever modes (l = 1): int phi^2 = 1, phi(1) = 2 (-1)^(i+1),
+            # int x phi = 2 / lambda^2, int phi = 2 mu / lambda
+            mu = (np.cosh(lam) + np.cos(lam)) / (np.sinh(lam) + np.sin(lam))
+            assert r["int_phi2"] == pytest.approx(1.0, abs=1e-10)
+            assert r["phi_tip"] == pytest.approx(2.0 * (-1) ** (r["mode"] + 1), abs=1e-10)
+            assert r["int_x_phi"] == pytest.approx(2 / lam ** 2, rel=1e-9)
+            assert r["int_phi"] == pytest.approx(2 * mu / lam, rel=1e-9)
+
+
+def test_modal_quantities(modal, cfg):
+    q = modal["quantities"]
+    co = modal["coefficients"]
+    L, b, h = SECTION_M
+    assert _q(q, "I_section")["value"].item() == pytest.approx(b * 1e3 * (h * 1e3) ** 3 / 12, rel=1e-12)  # 39.0625
+    assert _q(q, "rho_section")["value"].item() == pytest.approx(cfg["model"]["steel_density"] * b * h, rel=1e-12)
+    assert _q(q, "J_b_from_rho")["value"].item() == pytest.approx(RHO * L ** 3 / 3, rel=1e-12)   # 0.195
+    assert _q(q, "J_tot_from_J_b")["value"].item() == pytest.approx(2 * J_B, rel=1e-12)        # 0.39
+    for opt, lams in (("printed", LAMBDA_PRINTED), ("exact", LAMBDA_TEXTBOOK)):
+        for i in (2, 3):
+            got = _q(q, "omega_ratio", lambdas=opt, index=i)["value"].item()
+            assert got == pytest.approx((lams[i - 1] / lams[0]) ** 2, rel=1e-7)
+        for i in (1, 2, 3):
+            i2 = quad(lambda x: naive_shape(lams[i - 1], x) ** 2, 0, 1, epsabs=1e-13)[0]
+            assert _q(q, "A_eq7", lambdas=opt, index=i)["value"].item() == pytest.approx(1 / np.sqrt(i2), rel=1e-7)
+    # the long table's beta, eta, omega are the coefficient rows'
+    for _, r in co.iterrows():
+        for name in ("beta", "eta", "omega"):
+            got = _q(q, name, lambdas=r["lambdas"], index=r["mode"])["value"].item()
+            assert got == r[name]
+
+
+# ---------------------------------------------------------------------------------------------
+# plants
+# ---------------------------------------------------------------------------------------------
+def _plant_keys(parameters):
+    keys = []
+    for vals, _ in _groups(parameters, PLANT_AXES):
+        keys.append(dict(zip(PLANT_AXES, map(str, vals))))
+    return keys
+
+
+def test_plants_nominal_and_corners(plants, parameters, coefficients, cfg):
+    keys = _plant_keys(parameters)
+    assert len(keys) == 6                                   # printed + 2 computed modal readings, x 2 dampings
+    names = ["beta1", "beta2", "eta1", "eta2", "omega1", "omega2"]
+    for key in keys:
+        sel = parameters
+        for a, v in key.items():
+            sel = sel[sel[a].astype(str) == v]
+        nom = sel[sel["plant"] == 0].iloc[0]
+        assert float(nom["zeta"]) == float(key["damping"])
+        if key["plant_parameters"] == "printed":
+            np.testing.assert_array_equal(nom[names].to_numpy(float), np.r_[BETA, ETA, OMEGA])
+        else:
+            c = coefficients
+            for a in MODAL_AXES:
+                c = c[c[a].astype(str) == key[a]]
+            c = c.sort_values("mode")
+            want = np.r_[c["beta"], c["eta"], c["omega"]]
+            np.testing.assert_allclose(nom[names].to_numpy(float), want, rtol=1e-11)
+        corners = sel[sel["plant"] > 0]
+        assert len(corners) == 64
+        ratios = corners[names].to_numpy(float) / nom[names].to_numpy(float)
+        # (the tables pass a CSV written with 12 significant digits, as in the workflow)
+        np.testing.assert_allclose(np.abs(ratios - 1), BOX, rtol=1e-9)           # every value on a face
+        patterns = {tuple(np.sign(row - 1).astype(int)) for row in ratios}
+        assert patterns == set(itertools.product((-1, 1), repeat=6))          # every corner, once
+
+
+def test_plants_poles_are_the_roots_of_eq20(plants, parameters):
+    poles = plants["poles"]
+    q = plants["quantities"]
+    for key in _plant_keys(parameters):
+        beta, eta, omega, zeta = nominal_of(parameters, key)
+        if key["plant_parameters"] == "printed":
+            assert (beta, eta, omega) == (BETA, ETA, OMEGA)
+        _, den = eq41_polynomials(beta, eta, omega, zeta)
+        want = np.roots(den)
+        sel = poles
+        for a, v in key.items():
+            sel = sel[sel[a].astype(str) == v]
+        got = sel["real"].to_numpy() + 1j * sel["imag"].to_numpy()
+        assert_same_poles(got, want, rtol=1e-9)
+        expected_class = "marginal" if zeta == 0 else "stable"
+        assert classify(want) == expected_class
+        axes = {a: v for a, v in key.items()}
+        assert _q(q, "G_stability", **axes)["text"].item() == expected_class
+        assert _q(q, "eq41_equals_eq18", **axes)["text"].item() == "true"
+        # distinct corner plants by Eq. 41 at a few frequencies
+        sel = parameters
+        for a, v in key.items():
+            sel = sel[sel[a].astype(str) == v]
+        s = 1j * np.array([0.3, 5.0, 40.0, 300.0])
+        resp = [eq41_at((r.beta1, r.beta2), (r.eta1, r.eta2), (r.omega1, r.omega2), zeta, s).ravel()
+                for r in sel[sel["plant"] > 0].itertuples()]
+        distinct = []
+        for v in resp:
+            if not any(np.allclose(v, u, rtol=1e-9, atol=0) for u in distinct):
+                distinct.append(v)
+        assert len(distinct) == 64                  # A(s) of Eq. 18 fixes beta, eta, omega: no two coincide
+        assert _q(q, "n_distinct_corner_plants", **axes)["value"].item() == len(distinct)
+
+
+def test_plant_state_space_is_eq41():
+    """The test's own 4-state realisation of Eq. 18 equals the printed Eq. 41 (guards the other tests)."""
+    s = 1j * np.array([0.1, 7.0, 50.0, 104.0, 500.0])
+    for zeta in (0.0, 0.02):
+        G = plant_state_space(BETA, ETA, OMEGA, zeta)
+        got = np.stack([G(x) for x in s])
+        want = np.moveaxis(eq41_at(BETA, ETA, OMEGA, zeta, s), -1, 0)
+        np.testing.assert_allclose(got, want, rtol=1e-8)
+        arm = arm_state_space(BETA, ETA, OMEGA, zeta, J_TOT, (2.0, -2.0))
+        np.testing.assert_allclose(np.stack([arm(x)[:, 0] for x in s]),
+                                   arm_transfer_at(BETA, ETA, OMEGA, zeta, J_TOT, (2.0, -2.0), s).T, rtol=1e-10)
+    for K, at in ((k40_ss(), eq40_at), (k44_ss(), eq44_at)):
+        np.testing.assert_allclose(np.stack([K(x) for x in s]), np.moveaxis(at(s), -1, 0), rtol=1e-10)
+    assert k40_ss().nstates == 4 and k44_ss().nstates == 6
+
+
+# ---------------------------------------------------------------------------------------------
+# uncertainty
+# ---------------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def uncertainty(cfg, parameters):
+    from replication.stages import uncertainty as stage
+    return stage.compute(cfg, parameters)
+
+
+def wm_abs(w):
+    """|W_m(j w)| of Eq. 38: 0.25 ((s + 1000) / (s + 50))^2."""
+    s = 1j * np.asarray(w)
+    return np.abs(0.25 * ((s + 1000) / (s + 50)) ** 2)
+
+
+def _corner_errors(parameters, key, w):
+    """|G_p,ij / G_ij - 1| (elementwise) of the 64 corners from Eq. 41: shape (64, 2, 2, F)."""
+    sel = parameters
+    for a, v in key.items():
+        sel = sel[sel[a].astype(str) == v]
+    beta, eta, omega, zeta = nominal_of(parameters, key)
+    s = 1j * np.asarray(w)
+    G = eq41_at(beta, eta, omega, zeta, s)
+    out = [np.abs(eq41_at((r.beta1, r.beta2), (r.eta1, r.eta2), (r.omega1, r.omega2), zeta, s) / G - 1)
+           for r in sel[sel["plant"] > 0].sort_values("plant").itertuples()]
+    return np.array(out)
+
+
+def test_uncertainty_envelope_and_verdicts(uncertainty, parameters):
+    env = uncertainty["envelope"]
+    q = uncertainty["quantities"]
+    for key in _plant_keys(parameters):
+        sel = env
+        for a, v in key.items():
+            sel = sel[sel[a].astype(str) == v]
+        sel = sel[sel["relative_error"] == "elementwise"]
+        assert len(sel) > 100
+        w = sel["omega"].to_numpy()
+        np.testing.assert_allclose(sel["W_m"], wm_abs(w), rtol=1e-12)
+        l1 = _corner_errors(parameters, key, w).reshape(-1, w.size).max(axis=0)
+        finite = np.isfinite(l1) & (l1 < 1e8)                # away from undamped perturbed poles
+        np.testing.assert_allclose(sel["l1"].to_numpy()[finite], l1[finite], rtol=1e-7)
+        ratio = (l1 / wm_abs(w))[finite].max()
+        axes = dict(key, relative_error="elementwise")
+        got_ratio = _q(q, "max_ratio_l1_W_m", **axes)["value"].item()
+        assert got_ratio >= ratio * (1 - 1e-9)
+        assert _q(q, "W_m_bounds_all", **axes)["text"].item() == ("true" if got_ratio <= 1 else "false")
+        assert ratio > 1 and _q(q, "W_m_bounds_all", **axes)["text"].item() == "false"
+
+
+def test_uncertainty_figure_curves(uncertainty, parameters, cfg):
+    """Fig. 6 data (literal reading: printed parameters, first damping) at a few rows, from Eq. 41."""
+    fig = uncertainty["figure"]
+    rows = fig.iloc[np.linspace(0, len(fig) - 1, 25).astype(int)]
+    w = rows["omega"].to_numpy()
+    key = next(k for k in _plant_keys(parameters)
+               if k["plant_parameters"] == "printed" and float(k["damping"]) == cfg["readings"]["damping"][0])
+    err = _corner_errors(parameters, key, w)
+    np.testing.assert_allclose(rows["W_m"], wm_abs(w), rtol=1e-12)
+    for k in range(64):
+        for i in range(2):
+            for j in range(2):
+                got = rows[f"p{k + 1:02d}_G{i + 1}{j + 1}"].to_numpy()
+                ok = np.isfinite(err[k, i, j]) & (err[k, i, j] < 1e8)
+                np.testing.assert_allclose(got[ok], err[k, i, j][ok], rtol=1e-7, err_msg=f"p{k + 1} G{i + 1}{j + 1}")
+
+
+# ---------------------------------------------------------------------------------------------
+# controllers
+# ---------------------------------------------------------------------------------------------
+def test_controllers_orders_and_residues(cfg):
+    """McMillan degrees by Gilbert's residues of the printed Eqs. 40 and 44; the stage's residue
+    singular values against the residues computed here."""
+    from replication.stages import controllers as stage
+    out = stage.compute(cfg)
+    q, res = out["quantities"], out["residues"]
+    for name, numerator, poles in (("eq40", k40_numerator, K40_DEN), ("eq44", k44_numerator, K44_DEN)):
+        sv = {}
+        for p in poles:
+            R = numerator(p) / np.prod([p - r for r in poles if r != p])
+            sv[p] = np.linalg.svd(R, compute_uv=False)
+            row = res[(res["controller"] == name) & np.isclose(res["pole"], p)]
+            assert len(row) == 1
+            np.testing.assert_allclose(row[["sigma_1", "sigma_2"]].to_numpy()[0], sv[p], rtol=1e-9)
+        exact = sum(int(np.sum(s > 1e-8 * s[0])) for s in sv.values())
+        assert exact == 2 * len(poles)                    # every residue has rank 2 (no rounding)
+        assert _q(q, f"{name}_mcmillan_degree", controller_order="exact")["value"].item() == exact
+        # the same degree from python-control's minimal realisation of the transfer matrix
+        K = k40_ss() if name == "eq40" else k44_ss()
+        assert control.minreal(K, verbose=False).nstates == exact
+        rounded = sum(int(np.sum(s >= stage.ROUNDED_RANK_TOL * s[0])) for s in sv.values())
+        assert rounded == len(poles)                      # rank-1 residues at the stated 5 % tolerance
+        assert _q(q, f"{name}_mcmillan_degree", controller_order="rounded")["value"].item() == rounded
+        assert _q(q, f"{name}_stability")["text"].item() == classify(poles) == "stable"
+
+
+# ---------------------------------------------------------------------------------------------
+# stability
+# ---------------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def stability(cfg, parameters, coefficients):
+    from replication.stages import stability as stage
+    return stage.compute(cfg, parameters, coefficients)
+
+
+def _downstream_keys(parameters, cfg):
+    """Plant readings of the controller stages: printed, and computed at the first modal options."""
+    first = {a: str(cfg["readings"][a][0]) for a in MODAL_AXES}
+    return [k for k in _plant_keys(parameters)
+            if k["plant_parameters"] == "printed" or all(k[a] == first[a] for a in MODAL_AXES)]
+
+
+def independent_poles(key, parameters, coefficients, loop, controller, which):
+    beta, eta, omega, zeta = nominal_of(parameters, key)
+    if which == "perturbed":
+        beta = tuple(PERTURBED["beta"] * np.asarray(beta))
+        eta = tuple(PERTURBED["eta"] * np.asarray(eta))
+        omega = tuple(PERTURBED["omega"] * np.asarray(omega))
+    J, phi = geometry(key, coefficients)
+    G = loop_for(loop, beta, eta, omega, zeta, J, phi)
+    K = k40_ss() if controller == "eq40" else k44_ss()
+    return np.linalg.eigvals(closed_loop(G, K).A)
+
+
+def test_stability_poles_and_verdicts(stability, parameters, coefficients, cfg):
+    poles, q = stability["poles"], stability["quantities"]
+    keys = _downstream_keys(parameters, cfg)
+    assert len(keys) == 4
+    assert _q(q, "K_hat_stability")["text"].item() == classify(K44_DEN) == "stable"
+    checked = 0
+    for key in keys:
+        for loop in cfg["readings"]["loop"]:
+            axes = dict(key, loop=loop)
+            for controller in ("eq40", "eq44"):
+                for which in ("nominal", "perturbed"):
+                    want = independent_poles(key, parameters, coefficients, loop, controller, which)
+                    sel = poles
+                    for a, v in axes.items():
+                        sel = sel[sel[a].astype(str) == v]
+                    sel = sel[(sel["controller"] == controller) & (sel["plant"] == which)]
+                    assert_same_poles(sel["real"].to_numpy() + 1j * sel["imag"].to_numpy(), want, rtol=1e-6)
+                    if controller == "eq40":
+                        got = _q(q, f"eq40_{which}_stability", **axes)["text"].item()
+                        assert got == classify(want), (axes, which)
+                    checked += 1
+            want = classify(independent_poles(key, parameters, coefficients, loop, "eq44", "nominal"))
+            for name in ("S", "SG", "T", "K_hat_S"):
+                assert _q(q, f"{name}_stability", **axes)["text"].item() == want
+    assert checked == 32
+
+
+# ---------------------------------------------------------------------------------------------
+# rootlocus
+# ---------------------------------------------------------------------------------------------
+def test_rootlocus_unit_gain_poles_are_roots_of_den_plus_num(cfg, parameters):
+    """K_ij G*_ij with G*_11 = G*_21 = G_11 + G_12, G*_12 = G*_22 = G_21 + G_22 (Eqs. 42-43):
+    closed-loop poles at unit gain are the roots of den + num."""
+    from replication.stages import rootlocus as stage
+    out = stage.compute(cfg, parameters)
+    unit, q = out["unit_gain"], out["quantities"]
+    for key in _downstream_keys(parameters, cfg):
+        beta, eta, omega, zeta = nominal_of(parameters, key)
+        num, den = eq41_polynomials(beta, eta, omega, zeta)
+        gstar = {1: np.polyadd(num[0][0], num[0][1]), 2: np.polyadd(num[1][0], num[1][1])}   # over D(s)
+        for controller in ("eq40", "eq44"):
+            classes = {}
+            for i, j in ((1, 1), (2, 2), (2, 1), (1, 2)):
+                kn = np.poly1d([1.0, K40_NUM[i - 1][j - 1]])
+                kd = np.poly1d(np.poly(K40_DEN))
+                if controller == "eq44":
+                    kn = kn * np.poly1d([1.0, 0.0, K44_EXTRA[j - 1]])
+                    kd = np.poly1d(np.poly(K44_DEN))
+                g = gstar[1] if j == 1 else gstar[2]
+                L_num, L_den = np.polymul(kn.coeffs, g), np.polymul(kd.coeffs, den)
+                roots = np.roots(np.polyadd(L_den, L_num))
+                sel = unit
+                for a, v in key.items():
+                    sel = sel[sel[a].astype(str) == v]
+                row = sel[(sel["controller"] == controller) & (sel["pair"].astype(str) == f"{i}{j}")]
+                assert len(row) == 1
+                assert row["max_real"].item() == pytest.approx(roots.real.max(), abs=1e-7 * np.abs(roots).max())
+                classes[(i, j)] = classify(roots)
+                if abs(roots.real.max()) > 1e-6 * np.abs(roots).max():
+                    assert row["class"].item() == classes[(i, j)]
+            diag = {classes[(1, 1)], classes[(2, 2)]}
+            want = "unstable" if "unstable" in diag else ("marginal" if "marginal" in diag else "stable")
+            assert _q(q, f"{controller}_rootlocus_stability", **key)["text"].item() == want
