@@ -7,8 +7,6 @@ row are ``"*"``.
 """
 
 import math
-import os
-import tempfile
 from pathlib import Path
 
 import control
@@ -16,6 +14,7 @@ import numpy as np
 import pandas as pd
 
 from .claims.readings import ALL_AXES, ANY, _fmt
+from .files import atomic_write
 
 QUANTITY_COLUMNS = ("quantity", "index") + ALL_AXES + ("value", "text", "evidence")
 
@@ -85,24 +84,10 @@ def write_tables(tables, output):
 
 
 def write_table(df, path):
-    """Write a CSV atomically: a temporary file in the same folder, then rename.
-
-    A crash mid-write leaves no partial table at ``path``.
-    """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", newline="") as fh:
-            df.to_csv(fh, index=False, float_format="%.12g")
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    """Write a CSV atomically (:func:`replication.files.atomic_write`): a crash mid-write
+    leaves no partial table at ``path``."""
+    with atomic_write(path) as tmp, open(tmp, "w", newline="") as fh:
+        df.to_csv(fh, index=False, float_format="%.12g")
 
 
 def state_space_table(sys):

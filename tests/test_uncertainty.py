@@ -6,6 +6,7 @@ import pytest
 from replication.model.plant import PlantParameters, corner_plants, plant_ss, poles, scaled_plant
 from replication.model.uncertainty import (binned_max, cover_check, distinct_curves, frequency_grid,
                                      relative_errors, sigma_max_stack, unbounded_frequencies)
+from replication.robust.lti import refined_grid, relative_cluster
 from replication.robust.ucover import relative_error
 from replication.model.weights import magnitude, multiplicative_weight, performance_weight, template_parameters
 
@@ -85,6 +86,19 @@ def test_grid_is_refined_at_resonances():
     assert np.all(np.diff(g) > 0)
     for p in np.abs(poles(NOM)):
         assert np.min(np.abs(g - p)) / p < 0.01
+
+
+def test_one_refined_grid_builder():
+    """refined_grid = log grid union clusters (non-positive dropped), sorted and unique; frequency_grid
+    is that builder with a relative cluster of n_dense points around each in-range pole magnitude."""
+    base = np.logspace(-1, 2, 7)
+    g = refined_grid(0.1, 100.0, 7, [np.array([-1.0, 0.0, 5.0, 5.0]), relative_cluster(10.0, 0.9, 1.1, 3)])
+    np.testing.assert_array_equal(g, np.unique(np.r_[base, 5.0, 9.0, 10.0, 11.0]))
+    centres = [c for c in np.abs(poles(NOM)) if 1e-2 < c < 1e4]
+    got = frequency_grid([NOM], 1e-2, 1e4, 50, n_dense=5)
+    assert np.all(np.isin(np.logspace(-2, 4, 50), got)) and np.all(np.diff(got) > 0)
+    for c in centres:
+        assert np.sum(np.abs(got / c - 1) <= 0.03 + 1e-12) >= 5
 
 
 def test_binned_max_keeps_peaks_and_distinct_curves():

@@ -5,6 +5,7 @@ the weights. Frequency data are shaped (outputs, inputs, frequency) except where
 import numpy as np
 
 from ..robust import freqresp
+from ..robust.lti import refined_grid
 
 
 def mu_grid(config, poles):
@@ -24,13 +25,12 @@ def mu_grid(config, poles):
         Sorted, unique, positive frequencies [rad/s].
     """
     g = config["mu_grid"]
-    w = [np.logspace(np.log10(g["w_min"]), np.log10(g["w_max"]), g["n_points"])]
+    clusters = []
     for p in np.asarray(poles):
         if p.imag > 0 and g["w_min"] < p.imag < g["w_max"]:
             width = max(abs(p.real), 1e-9 * p.imag)
-            w.append(p.imag + width * np.array([-8, -3, -1, -0.3, 0, 0.3, 1, 3, 8]))
-    w = np.concatenate(w)
-    return np.unique(w[w > 0])
+            clusters.append(p.imag + width * np.array([-8, -3, -1, -0.3, 0, 0.3, 1, 3, 8]))
+    return refined_grid(g["w_min"], g["w_max"], g["n_points"], clusters)
 
 
 def weight_limit(Wm, Wp, omega):

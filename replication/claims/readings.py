@@ -160,15 +160,33 @@ def downstream_plant_readings(readings):
     return out
 
 
+def literal_plant_reading(readings):
+    """The literal plant reading: first configured plant parameters and damping, and the
+    first modal options (``"*"`` for printed parameters, which no modal axis affects).
+
+    It is the first of :func:`downstream_plant_readings`, and the reading that
+    :func:`is_literal` accepts among them.
+    """
+    pp = readings["plant_parameters"][0]
+    modal = {a: ANY for a in MODAL_AXES} if pp == "printed" else {a: readings[a][0] for a in MODAL_AXES}
+    return {"plant_parameters": pp, **modal, "damping": readings["damping"][0]}
+
+
 def baseline(readings):
     """The literal reading: the first configured option of every axis."""
     return {a: readings[a][0] for a in ALL_AXES}
 
 
+def _literal_values(base, axis):
+    """The one rule of literal-ness: an axis value is literal when it is ``"*"`` (the axis does not
+    apply) or the literal (first configured) option, compared as :func:`axis_values` text."""
+    return (ANY, base[axis])
+
+
 def is_literal(reading, readings):
     """Whether ``reading`` is the literal one: each of its axes ``"*"`` or the first configured option."""
     base = axis_values(baseline(readings))
-    return all(v in (ANY, base[a]) for a, v in axis_values(reading).items())
+    return all(v in _literal_values(base, a) for a, v in axis_values(reading).items())
 
 
 def literal_mask(df, base_reading, keep=()):
@@ -177,7 +195,7 @@ def literal_mask(df, base_reading, keep=()):
     mask = None
     for a in ALL_AXES:
         if a in df.columns and a not in keep:
-            m = df[a].astype(str).isin([ANY, base[a]])
+            m = df[a].astype(str).isin(list(_literal_values(base, a)))
             mask = m if mask is None else mask & m
     return mask if mask is not None else df.index == df.index
 

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ParameterError
-from ..robust.lti import STABILITY_TOL, on_imaginary_axis
+from ..robust.lti import STABILITY_TOL, on_imaginary_axis, refined_grid, relative_cluster
 from .plant import freqresp, freqresp_many, polynomial_matrix, poles
 
 RELATIVE_ERROR_FORMS = ("elementwise", "sigma")
@@ -41,16 +41,13 @@ def frequency_grid(plants, w_min, w_max, n_points, n_dense=24, spread=0.03):
     """
     if not 0 < w_min < w_max:
         raise ParameterError(f"grid: expected 0 < w_min < w_max, got {w_min}, {w_max}")
-    w = [np.logspace(np.log10(w_min), np.log10(w_max), int(n_points))]
+    centres = set()
     if n_dense:
-        centres = set()
         for p in plants:
             centres.update(np.round(np.abs(poles(p)), 12))
             centres.update(np.round(_entry_zero_frequencies(p), 12))
-        for c in sorted(centres):
-            if w_min < c < w_max:
-                w.append(c * np.linspace(1 - spread, 1 + spread, int(n_dense)))
-    return np.unique(np.concatenate(w))
+    clusters = [relative_cluster(c, 1 - spread, 1 + spread, n_dense) for c in sorted(centres) if w_min < c < w_max]
+    return refined_grid(w_min, w_max, n_points, clusters)
 
 
 def _entry_zero_frequencies(p):

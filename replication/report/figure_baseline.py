@@ -16,6 +16,8 @@ import matplotlib
 from matplotlib import ft2font
 from matplotlib.testing.compare import compare_images
 
+from ..files import atomic_write
+
 #: RMS tolerance (0-255 grey levels) of the fallback comparison.
 RMS_TOL = 2.0
 
@@ -85,5 +87,6 @@ def update_baseline(figure_dir, baseline_dir):
         shutil.copy(png, baseline_dir / png.name)
         entry[png.name] = sha256(png)
     library[version_key()] = entry
-    lib_path.write_text(json.dumps(library, indent=1, sort_keys=True) + "\n")
+    with atomic_write(lib_path) as tmp:
+        tmp.write_text(json.dumps(library, indent=1, sort_keys=True) + "\n")
     return entry

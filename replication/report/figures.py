@@ -13,6 +13,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from ..files import atomic_write  # noqa: E402
+
 STYLE = {"font.family": "DejaVu Sans", "svg.hashsalt": "replication", "font.size": 9,
          "axes.grid": True, "grid.alpha": 0.3, "savefig.dpi": 110}
 
@@ -103,9 +105,8 @@ def save_figure(fig, stem):
         for ext, meta in (("png", {"Software": None}),
                           ("svg", {"Date": None, "Creator": None})):
             path = stem.with_suffix("." + ext)
-            tmp = path.with_name(f".{path.name}.tmp")
-            fig.savefig(tmp, format=ext, metadata=meta)
-            tmp.replace(path)
+            with atomic_write(path) as tmp:
+                fig.savefig(tmp, format=ext, metadata=meta)
             paths.append(path)
     plt.close(fig)
     return paths

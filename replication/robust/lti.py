@@ -138,6 +138,34 @@ def lft_upper(P, Delta, n_out=None, n_in=None):
     return out[..., 0] if single else out
 
 
+def refined_grid(w_min, w_max, n_points, clusters=()):
+    """The one refined frequency grid: a log grid plus clusters of extra points.
+
+    Parameters
+    ----------
+    w_min, w_max : float
+        Range of the log grid [rad/s], 0 < w_min < w_max.
+    n_points : int
+        Log-spaced points over the range.
+    clusters : iterable of array_like
+        Extra frequencies [rad/s] (e.g. :func:`relative_cluster` around each resonance);
+        non-positive ones are dropped.
+
+    Returns
+    -------
+    numpy.ndarray
+        Sorted unique positive frequencies [rad/s].
+    """
+    w = np.concatenate([np.logspace(np.log10(w_min), np.log10(w_max), int(n_points))]
+                       + [np.atleast_1d(np.asarray(c, dtype=float)) for c in clusters])
+    return np.unique(w[w > 0])
+
+
+def relative_cluster(centre, lo, hi, n_points):
+    """``n_points`` frequencies from ``lo * centre`` to ``hi * centre`` (linear spacing)."""
+    return centre * np.linspace(lo, hi, int(n_points))
+
+
 #: Relative tolerance of the one stability predicate of the package: a pole p with
 #: |Re p| <= STABILITY_TOL * max(1, |p|) counts as on the imaginary axis.
 STABILITY_TOL = 1e-9

@@ -9,7 +9,7 @@ from ..analysis.loops import closed_loop_poles, loop_plant
 from ..analysis.montecarlo import draw_plants
 from ..analysis.timeresp import responses
 from ..robust.lti import stability_class
-from ..claims.readings import MODAL_AXES, baseline
+from ..claims.readings import literal_plant_reading
 from ..claims.registry import entry
 from .chain import arm_geometry, nominal, published_controllers, weights
 from . import paper
@@ -17,17 +17,10 @@ from . import paper
 COLUMNS = ["index", "controller", "loop", "stable", "max_real_pole", "peak_WpS", "peak_torque"]
 
 
-def _literal_plant_reading(readings):
-    base = baseline(readings)
-    pr = {"plant_parameters": base["plant_parameters"], "damping": base["damping"]}
-    pr.update({a: ("*" if base["plant_parameters"] == "printed" else base[a]) for a in MODAL_AXES})
-    return pr
-
-
 def compute_chunk(config, parameters, coefficients, ours, chunk, registry=None):
     """One chunk of the Monte Carlo (rows of :data:`COLUMNS`), at the literal plant reading."""
     mc = config["montecarlo"]
-    pr = _literal_plant_reading(config["readings"])
+    pr = literal_plant_reading(config["readings"])
     G0 = nominal(parameters, pr)
     J, phi = arm_geometry(pr, coefficients, registry)
     Wm, Wp, Wu = weights(config, registry)

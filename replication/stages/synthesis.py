@@ -17,6 +17,7 @@ from ..claims.readings import axis_values, downstream_plant_readings, is_literal
 from ..robust import freqresp as ss_freqresp
 from ..claims.compare import UNDEFINED
 from ..robust import HinfError, hinfnorm, musyn, reduce, ucover
+from ..robust.lti import refined_grid, relative_cluster
 from ..tables import quantities_frame, quantity_row, state_space_table
 from ..model.uncertainty import frequency_grid
 from . import paper
@@ -27,11 +28,7 @@ REDUCED_ORDERS = (2, 3)
 
 def dk_grid(G, n_points):
     """Log grid over 1e-3..1e4 rad/s plus 15 points within 3 % of each pole of G."""
-    w = [np.logspace(-3, 4, n_points)]
-    for p in np.abs(poles(G)):
-        if p > 0:
-            w.append(p * np.linspace(0.97, 1.03, 15))
-    return np.unique(np.concatenate(w))
+    return refined_grid(1e-3, 1e4, n_points, [relative_cluster(p, 0.97, 1.03, 15) for p in np.abs(poles(G)) if p > 0])
 
 
 def fitted_weight(G, box, order=2):

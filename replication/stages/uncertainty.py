@@ -4,7 +4,8 @@ whether W_m of Eq. 38 bounds them, under every uncertainty reading."""
 import pandas as pd
 
 from ..model.plant import freqresp_many
-from ..claims.readings import ANY, PLANT_AXES, UNCERTAINTY_AXES, axis_values, baseline, uncertainty_readings
+from ..claims.readings import (PLANT_AXES, UNCERTAINTY_AXES, axis_values, literal_plant_reading,
+                               uncertainty_readings)
 from ..tables import quantities_frame, quantity_row
 from ..model.uncertainty import (binned_max, cover_check, distinct_curves, frequency_grid,
                            relative_errors, unbounded_frequencies)
@@ -82,11 +83,7 @@ def figure_curves(config, parameters, registry=None):
     Uses the literal plant reading (first configured options), on a
     log grid of :data:`FIGURE_POINTS` points; one column per plant and entry.
     """
-    base = baseline(config["readings"])
-    r = {a: base[a] for a in PLANT_AXES}
-    if r["plant_parameters"] == "printed":
-        r.update({a: ANY for a in PLANT_AXES if a not in ("plant_parameters", "damping")})
-    nominal, corners = plants_from_table(parameters, r)
+    nominal, corners = plants_from_table(parameters, literal_plant_reading(config["readings"]))
     g = config["grid"]
     omega = frequency_grid([nominal] + corners, g["w_min"], g["w_max"], FIGURE_POINTS, 8)
     errors = relative_errors(nominal, corners, omega, "elementwise")

@@ -1,10 +1,10 @@
 """Thin adapter: rule `report`."""
-import os
 from pathlib import Path
 
 import pandas as pd
 
 from replication.config import validate_config
+from replication.files import atomic_write
 from replication.claims.readings import ALL_AXES
 from replication.claims.registry import load_registry
 from replication.report.page import build_context, git_commit, render_report, rule_times, stage_tables
@@ -22,9 +22,7 @@ ctx = build_context(claims, load_registry(inp.registry), config, figures, commit
                     montecarlo=pd.read_csv(inp.montecarlo), tables=tables,
                     timings=rule_times(Path(inp.claims).parent / "benchmarks"))
 html = render_report(ctx)
-tmp = Path(out.html).with_name(".index.html.tmp")
-tmp.parent.mkdir(parents=True, exist_ok=True)
-tmp.write_text(html, encoding="utf-8")
-os.replace(tmp, out.html)
+with atomic_write(out.html) as tmp:
+    tmp.write_text(html, encoding="utf-8")
 with open(snakemake.log[0], "w") as fh:  # noqa: F821
     fh.write(f"report: {out.html}\n")
