@@ -36,6 +36,15 @@
 #               in the units stated, so code can build it (e.g. Eq. 38)
 #   missing     for published: null, why the paper leaves it undetermined
 #   note        optional free text shown in the report
+#
+# A second, optional top-level key, `figures`, lists the figures the project draws
+# with the paper's captions (used as figure titles and in the report), each with
+#   key            file stem of the drawn figure ("fig06", "fig06_envelope")
+#   location       the paper's label ("Fig. 6")
+#   caption        the caption exactly as printed (for a supplementary figure: ours)
+#   supplementary  optional, true for a figure this project adds (no caption in the paper)
+# Both lists are parsed into frozen objects and validated on load by
+# replication/claims/registry.py (load_registry, load_figures).
 entries:
 
 # ---------------------------------------------------------------- Sec. 4: beam data
@@ -700,3 +709,49 @@ entries:
   rule: holds
   stage: pid
   replicated: {quantity: pid_more_torque}
+
+# ---------------------------------------------------------------- figures: the paper's captions
+figures:
+- key: fig06
+  location: Fig. 6
+  caption: "Figure 6. Relative errors |(G_p - G)/G| for 2^6 perturbed plants."
+- key: fig06_envelope
+  location: Fig. 6
+  caption: "Figure 6 (envelope). l_1(omega) under each damping and relative-error reading, against |W_m| of Eq. 38."
+  supplementary: true
+- key: fig07
+  location: Fig. 7
+  caption: "Figure 7. Manipulator tip deflection after applying the robust controller designed in the first stage."
+- key: fig08
+  location: Fig. 8
+  caption: "Figure 8. The root locus of the transfer functions (a) K11 G*11 (or K21 G*21) and (b) K22 G*22 (or K12 G*12)."
+- key: fig09
+  location: Fig. 9
+  caption: "Figure 9. The root locus of the transfer functions (a) K-hat11 G*11 (or K-hat21 G*21) and (b) K-hat22 G*22 (or K-hat12 G*12)."
+- key: fig10
+  location: Fig. 10
+  caption: "Figure 10. mu-plots of nominal performance (NP: dashed line), robust stability (RS: dots) and robust performance (RP: solid line) for the manipulator system with modified optimal robust controller."
+- key: fig11
+  location: Fig. 11
+  caption: "Figure 11. Rotational angle response to the desired value theta_d = 35 deg for the nominal (solid line) and uncertain (dashed line) plants."
+- key: fig12
+  location: Fig. 12
+  caption: "Figure 12. Manipulator tip deflection after applying the optimal robust controller for nominal (circles) and uncertain plants (solid line)."
+- key: fig13
+  location: Fig. 13
+  caption: "Figure 13. mu-plots for the transfer function K-hat S with the modified optimal robust controller."
+- key: fig14
+  location: Fig. 14
+  caption: "Figure 14. Required motor torque for the nominal (circles) and uncertain (solid line) plants."
+- key: fig15
+  location: Fig. 15
+  caption: "Figure 15. Bode diagrams of K11 (a), K12 (b), K21 (c), and K22 (d) of the 16-order (solid line) and reduced second order (dashed line) robust controllers."
+- key: fig16
+  location: Fig. 16
+  caption: "Figure 16. Rotational angle response to the desired value theta_d = 35 deg for the nominal model after implementation of the optimal robust controller (solid line) and a classical PID controller (dashed line)."
+- key: fig17
+  location: Fig. 17
+  caption: "Figure 17. Manipulator tip deflection for the nominal model after implementation of the optimal robust controller (solid line) and a classical PID controller (dashed line)."
+- key: fig18
+  location: Fig. 18
+  caption: "Figure 18. Required motor torque for the nominal model after implementation of the optimal robust controller (solid line) and a classical PID controller (dashed line)."

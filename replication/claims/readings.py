@@ -7,8 +7,11 @@ does not affect a row is recorded as ``"*"``. A claim is therefore evaluated
 under every reading that affects it and only those.
 """
 
+import re
 from dataclasses import dataclass
 from itertools import product
+
+from .registry import printed
 
 ANY = "*"
 
@@ -37,8 +40,8 @@ class Axis:
 AXES = {
     "lambdas": Axis(
         "lambdas", "Are the eigenvalues the exact roots of cos(l) cosh(l) = -1, or the "
-        "rounded 1.88, 4.69, 7.85 printed after Eq. 6?",
-        {"printed": "lambda_i = 1.88, 4.69, 7.85 as printed",
+        "rounded values printed after Eq. 6?",
+        {"printed": "lambda_i = {lambda.1}, {lambda.2}, {lambda.3} as printed",
          "exact": "lambda_i = 1.8751, 4.6941, 7.8548 (roots of the frequency equation)"},
         "every modal coefficient (Eqs. 6-17), hence Eqs. 31-36 when the plant is computed"),
     "normalisation": Axis(
@@ -50,7 +53,7 @@ AXES = {
     "beam_data": Axis(
         "beam_data", "Sec. 4 prints I, rho, J_b, J_tot and also the section and material they "
         "follow from; they agree only to about 1 %.",
-        {"printed": "I = 39.1 mm^4, rho = 0.585 kg/m, J_b = 0.195, J_tot = 0.39 kg m^2",
+        {"printed": "I = {beam.I}, rho = {beam.rho}, J_b = {beam.J_b}, J_tot = {beam.J_tot}",
          "derived": "I = b h^3/12, rho = density b h, J_b = rho l^3/3, J_tot = 2 J_b"},
         "every modal coefficient"),
     "payload_term": Axis(
@@ -114,11 +117,15 @@ UNCERTAINTY_AXES = PLANT_AXES + ("relative_error",)
 ALL_AXES = tuple(AXES)
 
 
-def option_text(axis, option):
-    """Description of an option (damping values are described generically)."""
+_PRINTED_FIELD = re.compile(r"\{([a-z][A-Za-z0-9_]*(?:\.[A-Za-z0-9_]+)+)\}")
+
+
+def option_text(axis, option, registry=None):
+    """Description of an option (damping values are described generically); ``{entry.id}`` in the
+    text is the registry entry's value as printed, with its unit."""
     if axis == "damping":
         return "zeta = 0, as printed" if float(option) == 0 else f"modal damping zeta = {float(option):g}"
-    return AXES[axis].options[option]
+    return _PRINTED_FIELD.sub(lambda m: printed(m.group(1), registry), AXES[axis].options[option])
 
 
 def _product(readings, axes):

@@ -1,8 +1,9 @@
 """The published-values registry: loading, validation and printed-number parsing.
 
 The registry (``replication/registry.yaml``) documents its own format at its
-top. :func:`load_registry` parses it into frozen :class:`Entry` objects and
-rejects a malformed entry with its id and line number.
+top. :func:`load_registry` parses its ``entries`` into frozen :class:`Entry` objects and
+:func:`load_figures` its ``figures`` (the paper's captions) into :class:`Figure` objects;
+both reject a malformed item with its id and line number.
 """
 
 import re
@@ -209,6 +210,122 @@ def parse_registry(text, source="<registry>"):
         seen[entry.id] = line
         entries.append(entry)
     return tuple(entries)
+
+
+FIGURE_REQUIRED = ("key", "location", "caption")
+FIGURE_OPTIONAL = ("supplementary",)
+_FIGURE_KEY = re.compile(r"^fig\d\d[a-z0-9_]*$")
+
+
+@dataclass(frozen=True)
+class Figure:
+    """A figure the project draws, with the paper's caption (registry ``figures`` section).
+
+    Attributes
+    ----------
+    key : str
+        File stem of the drawn figure (``"fig06"``, ``"fig06_envelope"``).
+    location : str
+        The paper's label (``"Fig. 6"``).
+    caption : str
+        The caption as printed; for a supplementary figure, the project's own.
+    supplementary : bool
+        True for a figure this project adds (no caption in the paper).
+    line : int
+        Line of the item in the registry file.
+    """
+
+    key: str
+    location: str
+    caption: str
+    supplementary: bool = False
+    line: int = 0
+
+
+def _figure_fail(key, line, message):
+    raise RegistryError(f"registry figure {key!r} (line {line}): {message}")
+
+
+def _validate_figure(raw, line):
+    key = raw.get("key", "<no key>") if isinstance(raw, dict) else "<not a mapping>"
+    if not isinstance(raw, dict):
+        _figure_fail(key, line, f"expected a mapping of fields, got {type(raw).__name__}")
+    unknown = set(raw) - set(FIGURE_REQUIRED) - set(FIGURE_OPTIONAL)
+    if unknown:
+        _figure_fail(key, line, f"unknown field(s) {sorted(unknown)}; allowed: "
+                                f"{', '.join(FIGURE_REQUIRED + FIGURE_OPTIONAL)}")
+    for k in FIGURE_REQUIRED:
+        if k not in raw:
+            _figure_fail(key, line, f"missing field {k!r}")
+    if not isinstance(key, str) or not _FIGURE_KEY.match(key):
+        _figure_fail(key, line, "key: expected a figure file stem like 'fig06' or 'fig06_envelope'")
+    if not _LOCATION.match(str(raw["location"])):
+        _figure_fail(key, line, f"location: expected the paper's labels like 'Fig. 10', got {raw['location']!r}")
+    if not isinstance(raw["caption"], str) or not raw["caption"].strip():
+        _figure_fail(key, line, f"caption: expected non-empty text, got {raw['caption']!r}")
+    sup = raw.get("supplementary", False)
+    if not isinstance(sup, bool):
+        _figure_fail(key, line, f"supplementary: expected true or false, got {sup!r}")
+    return Figure(key=key, location=raw["location"], caption=raw["caption"], supplementary=sup, line=line)
+
+
+def parse_figures(text, source="<registry>"):
+    """Parse and validate the optional ``figures`` list of registry YAML text.
+
+    Returns
+    -------
+    tuple of Figure
+        Empty when the file has no ``figures`` section.
+
+    Raises
+    ------
+    RegistryError
+        On a malformed item (with its key and line) or a duplicate key.
+    """
+    try:
+        node = yaml.compose(text)
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise RegistryError(f"{source}: not valid YAML: {exc}".replace("\n", " ")) from None
+    if not isinstance(data, dict) or data.get("figures") is None:
+        return ()
+    if not isinstance(data["figures"], list):
+        raise RegistryError(f"{source}: 'figures': expected a list, got {type(data['figures']).__name__}")
+    seq = next(v for k, v in node.value if k.value == "figures")
+    out, seen = [], {}
+    for raw, item_node in zip(data["figures"], seq.value):
+        line = item_node.start_mark.line + 1
+        fig = _validate_figure(raw, line)
+        if fig.key in seen:
+            _figure_fail(fig.key, line, f"duplicate key (first at line {seen[fig.key]})")
+        seen[fig.key] = line
+        out.append(fig)
+    return tuple(out)
+
+
+def load_figures(path=None):
+    """The ``figures`` section of the registry file (default: the package's ``registry.yaml``)."""
+    path = (Path(path) if path else REGISTRY_PATH).resolve()
+    return _parse_figures_cached(path.read_text(encoding="utf-8"), str(path))
+
+
+@lru_cache(maxsize=16)
+def _parse_figures_cached(text, source):
+    return parse_figures(text, source=source)
+
+
+def figure(key, figures=None):
+    """The :class:`Figure` with file stem ``key``."""
+    for f in figures or load_figures():
+        if f.key == key:
+            return f
+    raise KeyError(f"registry: no figure with key {key!r}")
+
+
+def printed(entry_id, registry=None):
+    """An entry's value as printed, with its unit: ``"0.585 kg/m"``, ``"35 deg"``, ``"16"`` (unit ``-``)."""
+    e = entry(entry_id, registry)
+    return e.published if e.unit == "-" else f"{e.published} {e.unit}"
 
 
 def load_registry(path=None):

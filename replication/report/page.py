@@ -19,42 +19,10 @@ import yaml
 from ..claims.evaluate import literal_rows, status_counts
 from ..claims.compare import STATUSES
 from ..claims.readings import AXES, ALL_AXES, ANY, baseline, literal_mask, option_text
+from ..claims.registry import load_figures, printed
 
 TEMPLATE_DIR = Path(__file__).with_name("templates")
 PACKAGES = ("numpy", "scipy", "control", "slycot", "matplotlib", "pandas", "jinja2", "snakemake")
-
-#: The paper's captions of the figures this project replicates.
-CAPTIONS = {
-    "fig06": "Figure 6. Relative errors |(G_p - G)/G| for 2^6 perturbed plants.",
-    "fig06_envelope": "Figure 6 (envelope). l_1(omega) under each damping and relative-error "
-                      "reading, against |W_m| of Eq. 38.",
-    "fig07": "Figure 7. Manipulator tip deflection after applying the robust controller designed in the first stage.",
-    "fig11": "Figure 11. Rotational angle response to the desired value theta_d = 35 deg for the nominal (solid line) "
-             "and uncertain (dashed line) plants.",
-    "fig12": "Figure 12. Manipulator tip deflection after applying the optimal robust controller for nominal (circles) "
-             "and uncertain plants (solid line).",
-    "fig14": "Figure 14. Required motor torque for the nominal (circles) and uncertain (solid line) plants.",
-    "fig15": "Figure 15. Bode diagrams of K11 (a), K12 (b), K21 (c), and K22 (d) of the 16-order (solid line) and "
-             "reduced second order (dashed line) robust controllers.",
-    "fig16": "Figure 16. Rotational angle response to the desired value theta_d = 35 deg for the nominal model after "
-             "implementation of the optimal robust controller (solid line) and a classical PID controller (dashed line).",
-    "fig17": "Figure 17. Manipulator tip deflection for the nominal model after implementation of the optimal robust "
-             "controller (solid line) and a classical PID controller (dashed line).",
-    "fig18": "Figure 18. Required motor torque for the nominal model after implementation of the optimal robust "
-             "controller (solid line) and a classical PID controller (dashed line).",
-    "fig08": "Figure 8. The root locus of the transfer functions (a) K11 G*11 (or K21 G*21) and "
-             "(b) K22 G*22 (or K12 G*12).",
-    "fig09": "Figure 9. The root locus of the transfer functions (a) K-hat11 G*11 (or K-hat21 G*21) and "
-             "(b) K-hat22 G*22 (or K-hat12 G*12).",
-    "fig10": "Figure 10. mu-plots of nominal performance (NP: dashed line), robust stability (RS: dots) and "
-             "robust performance (RP: solid line) for the manipulator system with modified optimal robust controller.",
-    "fig13": "Figure 13. mu-plots for the transfer function K-hat S with the modified optimal robust controller.",
-}
-
-
-#: Figures this project adds; they have no caption in the paper.
-SUPPLEMENTARY = {"fig06_envelope"}
-
 
 def versions():
     """Installed versions of the packages the replication depends on."""
@@ -166,7 +134,7 @@ def _box(config, registry):
 
 
 def build_context(claims, registry, config, figures, commit="unknown", generated=None, montecarlo=None,
-                  tables=None, timings=None):
+                  tables=None, timings=None, captions=None):
     """Everything the template shows.
 
     Parameters
@@ -178,7 +146,10 @@ def build_context(claims, registry, config, figures, commit="unknown", generated
         Validated configuration.
     figures : dict
         Figure key -> PNG path.
+    captions : sequence of Figure, optional
+        The registry's ``figures`` section (default: :func:`replication.claims.registry.load_figures`).
     """
+    captions = {f.key: f for f in (captions if captions is not None else load_figures())}
     claims = claims.fillna("")
     base = baseline(config["readings"])
     literal = literal_rows(claims, base)
@@ -220,8 +191,8 @@ def build_context(claims, registry, config, figures, commit="unknown", generated
         "n_claims": len(summary), "n_rows": len(claims), "statuses": STATUSES,
         "summary": summary, "inputs": inputs, "readings": readings,
         "rel_tol": config["comparison"]["rel_tol"],
-        "figures": [{"key": k, "caption": CAPTIONS.get(k, k), "src": _data_uri(p),
-                     "supplementary": k in SUPPLEMENTARY,
+        "figures": [{"key": k, "caption": captions[k].caption if k in captions else k, "src": _data_uri(p),
+                     "supplementary": k in captions and captions[k].supplementary,
                      "claims": figure_claims(k, registry)} for k, p in figures.items()],
         "montecarlo": [] if montecarlo is None else montecarlo.to_dict("records"),
         "tables": [(title, text, html_table(df)) for title, text, df in (tables or [])],
@@ -253,7 +224,8 @@ def stage_tables(t, config):
     h = _literal(t["history"], config)
     if len(h):
         out.append(("Our DK-iteration (Sec. 4.3)", "musyn on the paper's interconnection with the printed weights, "
-                    "literal plant reading: one row per iteration (the paper's controller has order 16).",
+                    "literal plant reading: one row per iteration (the paper's controller has order "
+                    f"{printed('dk.order')}).",
                     h[["iteration", "gamma", "peak_mu", "peak_omega", "d_order", "k_order", "seconds"]]))
     hs = _literal(t["hsv"], config)
     if len(hs):
@@ -271,7 +243,8 @@ def stage_tables(t, config):
     if len(tr):
         shown = tr.assign(value=tr["value"].where(tr["text"].fillna("") == "", other=np.nan))
         out.append(("Step-response metrics (Figs. 11, 14; spec of Eq. 39)",
-                    "35 degree step with Eq. 44, nominal plant; inf = unstable closed loop, NaN = undefined under "
+                    f"{printed('fig11.step_input')} step with Eq. 44, nominal plant; inf = unstable closed loop, "
+                    "NaN = undefined under "
                     "the loop reading. The spec is that of the spec.* claims (Eq. 39).",
                     shown[["quantity", "loop", "value"]]))
     mc = _literal(t["mu_controllers"], config, keep=("loop",))

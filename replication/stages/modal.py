@@ -6,6 +6,7 @@ import pandas as pd
 from ..model.beam import beam_data, hub_inertia, total_inertia
 from ..model.modal import cantilever_lambdas, modal_model
 from ..claims.readings import MODAL_AXES, modal_readings
+from ..claims.registry import printed as as_printed
 from ..tables import quantities_frame, quantity_row
 from . import paper
 
@@ -35,7 +36,7 @@ def compute(config, registry=None):
         f"b h^3/12 = {sec.width * 1e3:g} x {sec.thickness * 1e3:g}^3 / 12 mm^4")))
     rows.append(quantity_row("rho_section", sec.rho, evidence=(
         f"density {sec.density:g} kg/m^3 x {sec.width:g} m x {sec.thickness:g} m "
-        f"(the printed 0.585 kg/m implies {printed['rho'] / (sec.width * sec.thickness):.0f} kg/m^3)")))
+        f"(the printed {as_printed('beam.rho', registry)} implies {printed['rho'] / (sec.width * sec.thickness):.0f} kg/m^3)")))
     for bd in readings["beam_data"]:
         b = beam_data(sec, printed, m_p, ratio, bd)
         rho = b.rho

@@ -42,7 +42,7 @@ def compute(config, parameters, coefficients, registry=None):
             budget, source = float(np.max(np.abs(tau_r))), "the robust controller's peak torque"
         else:
             budget = torque_budget(J, theta_d, sp["rise_time_printed"])
-            source = ("4 J theta_d / t_r^2 with t_r = 1.5 s (the robust loop is unstable, so its peak "
+            source = (f"4 J theta_d / t_r^2 with t_r = {sp['rise_time_printed']:g} s (the robust loop is unstable, so its peak "
                       "torque is no budget)")
         tun = tune_pid(arm, theta_d, t, budget)
         gains.append({**axis_values(pr), "kp": tun.kp, "ki": tun.ki, "kd": tun.kd, "itae": tun.itae,

@@ -3,9 +3,10 @@ import numpy as np
 import pandas as pd
 
 from replication.report.figures import save_figure, time_figure
-from replication.report.page import CAPTIONS
+from replication.claims.registry import figure
+from replication.tables import read_table
 
-c = pd.read_csv(snakemake.input.curves)  # noqa: F821
+c = read_table(snakemake.input.curves)  # noqa: F821
 out = snakemake.output  # noqa: F821
 note = "\n(physical loop reading, literal plant reading; an empty PID curve: no PID stabilises this plant)"
 specs = {
@@ -16,5 +17,5 @@ specs = {
 for key, (cols, ylabel, scale) in specs.items():
     if c.empty or not set(cols) <= set(c.columns):
         c = pd.DataFrame({"t": [0.0], **{k: [np.nan] for k in cols}})
-    save_figure(time_figure(c, cols, ["robust (Eq. 44)", "PID"], ylabel, CAPTIONS[key] + note, scale), out[key][:-4])
+    save_figure(time_figure(c, cols, ["robust (Eq. 44)", "PID"], ylabel, figure(key).caption + note, scale), out[key][:-4])
 open(snakemake.log[0], "w").write("figures 16-18\n")  # noqa: F821

@@ -1,11 +1,10 @@
 """Thin adapter: rule `figure_time`."""
 import numpy as np
-import pandas as pd
-
 from replication.report.figures import save_figure, time_figure
-from replication.report.page import CAPTIONS
+from replication.claims.registry import figure
+from replication.tables import read_table
 
-c = pd.read_csv(snakemake.input.curves)  # noqa: F821
+c = read_table(snakemake.input.curves)  # noqa: F821
 out = snakemake.output  # noqa: F821
 note = "\n(physical loop reading, literal plant reading; symmetric-log axis)"
 specs = {
@@ -15,5 +14,5 @@ specs = {
     "fig14": (["tau_nominal", "tau_perturbed"], ["nominal", "perturbed"], "tau [N m]", 1.0),
 }
 for key, (cols, labels, ylabel, scale) in specs.items():
-    save_figure(time_figure(c, cols, labels, ylabel, CAPTIONS[key] + note, scale), out[key][:-4])
+    save_figure(time_figure(c, cols, labels, ylabel, figure(key).caption + note, scale), out[key][:-4])
 open(snakemake.log[0], "w").write("figures 7, 11, 12, 14\n")  # noqa: F821
