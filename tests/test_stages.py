@@ -617,3 +617,289 @@ def test_rootlocus_unit_gain_poles_are_roots_of_den_plus_num(cfg, parameters):
             diag = {classes[(1, 1)], classes[(2, 2)]}
             want = "unstable" if "unstable" in diag else ("marginal" if "marginal" in diag else "stable")
             assert _q(q, f"{controller}_rootlocus_stability", **key)["text"].item() == want
+
+
+# ---------------------------------------------------------------------------------------------
+# mu
+# ---------------------------------------------------------------------------------------------
+def wp_at(s):
+    """W_p of Eq. 39: (s/1.1 + 1.82) / (s + 2e-4)."""
+    return (s / 1.1 + 1.82) / (s + 2e-4)
+
+
+def loop_maps_at(G, K):
+    """S, T, T_1, K S, S G from frequency data (F, 2, 2), by the definitions of Eqs. 24-29."""
+    I = np.eye(2)
+    S = np.linalg.inv(I + G @ K)
+    T1 = K @ G @ np.linalg.inv(I + K @ G)
+    return {"S": S, "T": G @ K @ S, "T1": T1, "KS": K @ S, "SG": S @ G}
+
+
+def sigma_max(X):
+    return np.linalg.svd(X, compute_uv=False)[..., 0]
+
+
+def two_block_mu(N):
+    """mu of a 4 x 4 N for two full 2 x 2 complex blocks: inf_d sigma-bar(D N D^-1), D = diag(d I, I)
+    (exact for two full blocks, Doyle 1982), by a bounded search on log d."""
+    from scipy.optimize import minimize_scalar
+    def f(x):
+        d = np.diag([np.exp(x)] * 2 + [1.0] * 2)
+        return sigma_max(d @ N @ np.linalg.inv(d))
+    res = minimize_scalar(f, bounds=(-30, 30), method="bounded", options={"xatol": 1e-10})
+    return min(res.fun, f(-30), f(30))
+
+
+@pytest.fixture(scope="module")
+def mu_tables(cfg, parameters, coefficients):
+    from replication.stages import mu as stage
+    return stage.compute(cfg, parameters, coefficients)
+
+
+def test_mu_curves_against_singular_values(mu_tables, cfg):
+    """Literal reading (printed plant, zeta = 0, literal loop, Eq. 44): NP, W_m T, K S, the limit, and
+    RS for one full complex block (mu = sigma-bar); RP against an independent two-block D-scaling."""
+    assert cfg["readings"]["delta_structure"][0] == "full" and cfg["readings"]["n12"][0] == "eq28"
+    c = mu_tables["curves"]
+    w = c["omega"].to_numpy()
+    s = 1j * w
+    G = np.moveaxis(eq41_at(BETA, ETA, OMEGA, 0.0, s), -1, 0)
+    K = np.moveaxis(eq44_at(s), -1, 0)
+    m = loop_maps_at(G, K)
+    wp, wm = wp_at(s)[:, None, None], (0.25 * ((s + 1000) / (s + 50)) ** 2)[:, None, None]
+    wu = cfg["weights"]["W_u"]
+    np.testing.assert_allclose(c["np"], sigma_max(wp * m["S"]), rtol=1e-7)
+    np.testing.assert_allclose(c["wmt"], sigma_max(wm * m["T"]), rtol=1e-7)
+    np.testing.assert_allclose(c["ks"], sigma_max(m["KS"]), rtol=1e-7)
+    rs = sigma_max(wm * m["T1"])
+    np.testing.assert_allclose(c["rs_upper"], rs, rtol=1e-7)
+    np.testing.assert_allclose(c["rs_lower"], rs, rtol=1e-5)
+    np.testing.assert_allclose(c["limit"], np.abs(wp[:, 0, 0]) * np.abs(wm[:, 0, 0])
+                               / (np.abs(wp[:, 0, 0]) + np.abs(wm[:, 0, 0])), rtol=1e-10)
+    N = np.concatenate([np.concatenate([wm * m["T1"], wu * m["KS"]], axis=2),
+                        np.concatenate([wp * m["SG"], wp * m["S"]], axis=2)], axis=1)      # Eq. 28
+    assert np.all(c["rp_lower"] <= c["rp_upper"] * (1 + 1e-9))
+    assert np.all(c["rp_upper"] <= sigma_max(N) * (1 + 1e-9))
+    assert np.all(c["rp_upper"] >= np.maximum(rs, sigma_max(wp * m["S"])) * (1 - 1e-7))
+    for k in np.linspace(0, len(w) - 1, 12).astype(int):
+        assert c["rp_upper"].iloc[k] == pytest.approx(two_block_mu(N[k]), rel=1e-4), w[k]
+    # the peaks of the literal reading are the curves' maxima
+    q = mu_tables["quantities"]
+    lit = dict(plant_parameters="printed", damping="0", loop="literal")
+    assert _q(q, "np_peak", **lit)["value"].item() == pytest.approx(sigma_max(wp * m["S"]).max(), rel=1e-7)
+    wmt = sigma_max(wm * m["T"]).max()
+    assert _q(q, "wmt_peak", **lit)["value"].item() == pytest.approx(wmt, rel=1e-7)
+    assert _q(q, "rs_margin", **lit)["value"].item() == pytest.approx(1 / wmt, rel=1e-7)
+    assert _q(q, "rs_peak", delta_structure="full", **lit)["value"].item() == pytest.approx(rs.max(), rel=1e-7)
+    assert _q(q, "all_achieved", delta_structure="full", n12="eq28", **lit)["text"].item() == "false"
+
+
+def test_mu_limit_and_per_controller_verdicts(mu_tables, parameters, coefficients, cfg):
+    q = mu_tables["quantities"]
+    # S + T = I: NP and RS are jointly impossible where 1/|W_p| + 1/|W_m| < 1 (e.g. at 0.01 rad/s)
+    w = np.logspace(-3, 4, 2000)
+    joint = not np.any(1 / np.abs(wp_at(1j * w)) + 1 / wm_abs(w) < 1)
+    assert _q(q, "np_rs_jointly_possible")["text"].item() == str(joint).lower() == "false"
+    lim = mu_tables["limit"]
+    np.testing.assert_allclose(lim["lower_bound"], np.abs(wp_at(1j * lim["omega"])) * wm_abs(lim["omega"])
+                               / (np.abs(wp_at(1j * lim["omega"])) + wm_abs(lim["omega"])), rtol=1e-10)
+    ctl = mu_tables["controllers"]
+    for key in _downstream_keys(parameters, cfg):
+        for loop in cfg["readings"]["loop"]:
+            axes = dict(key, loop=loop)
+            for controller in ("eq40", "eq44"):
+                p = independent_poles(key, parameters, coefficients, loop, controller, "nominal")
+                sel = ctl
+                for a, v in axes.items():
+                    sel = sel[sel[a].astype(str) == v]
+                row = sel[sel["controller"] == controller]
+                assert row["closed_loop"].item() == classify(p)
+                assert row["max_real_pole"].item() == pytest.approx(p.real.max(), abs=1e-7 * np.abs(p).max())
+                if classify(p) != "stable":
+                    assert np.isinf(row[["np", "rs", "rp", "wmt", "ks"]].to_numpy(float)).all()
+            if classify(independent_poles(key, parameters, coefficients, loop, "eq44", "nominal")) != "stable":
+                assert np.isinf(_q(q, "np_peak", **axes)["value"].item())
+                assert _q(q, "rs_margin", **axes)["value"].item() == 0.0
+
+
+# ---------------------------------------------------------------------------------------------
+# timeresp
+# ---------------------------------------------------------------------------------------------
+def step_responses(G_loop, K, t):
+    """Step r = [theta_d, 0] of u = K (r - y), y = G_loop u by python-control's forced_response:
+    (theta, y(l), tau = u_1 + u_2)."""
+    T = closed_loop(G_loop, K)
+    KS = control.feedback(control.ss(K), control.ss(G_loop), sign=-1)
+    U = np.vstack([np.full_like(t, THETA_D), np.zeros_like(t)])
+    with np.errstate(all="ignore"):
+        y = control.forced_response(T, t, U).outputs
+        u = control.forced_response(KS, t, U).outputs
+    return y[0], y[1], u[0] + u[1]
+
+
+def assert_close_to_running_peak(got, want, rtol=1e-6):
+    """|got - want| within rtol of the largest |want| so far (responses that grow without bound)."""
+    scale = np.maximum.accumulate(np.abs(want)) + 1e-300
+    assert np.all(np.abs(np.asarray(got) - want) <= rtol * scale + 1e-12), np.max(np.abs(got - want) / scale)
+
+
+@pytest.fixture(scope="module")
+def timeresp(cfg, parameters, coefficients):
+    from replication.stages import timeresp as stage
+    return stage.compute(cfg, parameters, coefficients)
+
+
+def test_timeresp_curves_by_python_control(timeresp):
+    """Literal plant reading (printed Eqs. 31-36, zeta = 0), physical loop: Eq. 44 on the nominal and
+    perturbed arms and Eq. 40 on the perturbed arm, recomputed with python-control."""
+    c = timeresp["curves"]
+    t = c["t"].to_numpy()
+    np.testing.assert_allclose(t, np.linspace(0, 20, t.size), rtol=0, atol=1e-12)
+    pert = (tuple(1.2 * np.array(BETA)), tuple(0.8 * np.array(ETA)), OMEGA)
+    nominal = loop_for("physical", BETA, ETA, OMEGA, 0.0, J_TOT, (2.0, -2.0))
+    perturbed = loop_for("physical", *pert, 0.0, J_TOT, (2.0, -2.0))
+    for suffix, G in (("nominal", nominal), ("perturbed", perturbed)):
+        th, tip, tau = step_responses(G, k44_ss(), t)
+        assert_close_to_running_peak(c[f"theta_{suffix}"], th)
+        assert_close_to_running_peak(c[f"tip_{suffix}"], tip)
+        assert_close_to_running_peak(c[f"tau_{suffix}"], tau)
+    assert c["tau_nominal"].iloc[0] == pytest.approx(THETA_D * 2, rel=1e-12)   # tau(0+) = [1 1] K(inf) r = 2 theta_d
+    _, tip40, _ = step_responses(perturbed, k40_ss(), t)
+    assert_close_to_running_peak(c["tip_eq40_perturbed"], tip40)
+
+
+def test_timeresp_verdicts_follow_the_closed_loop_poles(timeresp, parameters, coefficients, cfg):
+    q = timeresp["quantities"]
+    for key in _downstream_keys(parameters, cfg):
+        axes = dict(key, loop="physical")
+        s_n = classify(independent_poles(key, parameters, coefficients, "physical", "eq44", "nominal")) == "stable"
+        s_p = classify(independent_poles(key, parameters, coefficients, "physical", "eq44", "perturbed")) == "stable"
+        if not s_n:
+            for name in ("overshoot_nominal", "rise_time_nominal", "ss_error_nominal", "peak_torque_nominal"):
+                assert np.isinf(_q(q, name, **axes)["value"].item()), name
+            assert _q(q, "spec_met_nominal", **axes)["text"].item() == "false"
+            assert _q(q, "tip_vibration_suppressed", **axes)["text"].item() == "false"
+        if not (s_n and s_p):
+            assert _q(q, "tip_perturbed_larger", **axes)["text"].item() == "undefined"
+            assert _q(q, "torque_perturbed_larger", **axes)["text"].item() == "undefined"
+        for name in ("overshoot_nominal", "spec_met_nominal"):
+            assert _q(q, name, **dict(key, loop="literal"))["text"].item() == "undefined"
+
+
+# ---------------------------------------------------------------------------------------------
+# pid
+# ---------------------------------------------------------------------------------------------
+def pid_closed_loop(arm, kp, ki, kd, n_filter):
+    """tau = (kp + ki/s)(theta_d - theta) - kd s / (1 + s/N) theta around the arm (tau -> theta, y),
+    by python-control's interconnect: outputs theta, y(l), tau."""
+    P = control.ss(arm.A, arm.B, arm.C, arm.D, inputs=["tau"], outputs=["theta", "y"])
+    Ce = control.ss(control.tf([kp, ki], [1, 0]), inputs=["e"], outputs=["ue"])
+    Cy = control.ss(control.tf([kd, 0], [1 / n_filter, 1]), inputs=["theta"], outputs=["uy"])
+    err = control.summing_junction(inputs=["thd", "-theta"], output="e")
+    tau = control.summing_junction(inputs=["ue", "-uy"], output="tau")
+    return control.interconnect([P, Ce, Cy, err, tau], inputs=["thd"], outputs=["theta", "y", "tau"])
+
+
+@pytest.fixture(scope="module")
+def pid_tables(cfg, parameters, coefficients):
+    from replication.stages import pid as stage
+    return stage.compute(cfg, parameters, coefficients)
+
+
+def test_pid_reported_loops(pid_tables, parameters, coefficients, cfg):
+    """For every reading with a tuned PID: its closed loop rebuilt with python-control is stable, and
+    its ITAE, peak torque and steady-state error are those reported; the budget is the bang-bang
+    4 J theta_d / t_r^2 (t_r = 1.5 s) because Eq. 44 does not stabilise the arm there."""
+    from replication.analysis.pid import DERIVATIVE_FILTER
+    gains, q = pid_tables["gains"], pid_tables["quantities"]
+    t = np.linspace(0, 20, 2001)
+    n_tuned = 0
+    for key in _downstream_keys(parameters, cfg):
+        sel = gains
+        for a, v in key.items():
+            sel = sel[sel[a].astype(str) == v]
+        row = sel.iloc[0]
+        robust = classify(independent_poles(key, parameters, coefficients, "physical", "eq44", "nominal"))
+        J, phi = geometry(key, coefficients)
+        if robust != "stable":
+            assert row["budget"] == pytest.approx(4 * J * THETA_D / RISE_TIME ** 2, rel=1e-12)
+        if not bool(row["stable"]):
+            assert _q(q, "pid_kp", **key)["text"].item() == "undefined"
+            continue
+        n_tuned += 1
+        beta, eta, omega, zeta = nominal_of(parameters, key)
+        cl = pid_closed_loop(arm_state_space(beta, eta, omega, zeta, J, phi),
+                             row["kp"], row["ki"], row["kd"], DERIVATIVE_FILTER)
+        # no pole to the right of the axis (its lightest poles sit on it to rounding: see the xfail below)
+        assert classify(np.linalg.eigvals(cl.A)) in ("stable", "marginal")
+        y = control.forced_response(cl, t, np.full_like(t, THETA_D)).outputs
+        e = THETA_D - y[0]
+        assert row["itae"] == pytest.approx(np.trapezoid(t * np.abs(e), t), rel=1e-6)
+        assert row["peak_torque"] == pytest.approx(np.max(np.abs(y[2])), rel=1e-6)
+        assert row["peak_torque"] <= row["budget"] * (1 + 1e-6)
+        assert _q(q, "pid_kp", **key)["value"].item() == row["kp"]
+        has_err = abs(e[-1]) > 0.01 * THETA_D                 # "zero" error: within 1 % of theta_d
+        assert _q(q, "pid_has_ss_error", **key)["text"].item() == str(has_err).lower()
+    assert n_tuned == 2                                       # the two damped readings
+
+
+@pytest.mark.xfail(strict=True, reason="the tuned PIDs of the damped readings leave closed-loop poles on "
+                                       "the axis to rounding (printed: Re = +1.7e-15 at 7.78j and -5.2e-14; "
+                                       "computed: -4.2e-11 at 7.75j): the gains table says stable by the "
+                                       "strict Re < 0 test, the tables' rule |Re p| <= 1e-9 max(1, |p|) says "
+                                       "marginal (reported, not fixed here)")
+def test_pid_tuned_loops_are_stable_by_the_tables_rule(pid_tables, parameters, coefficients, cfg):
+    from replication.analysis.pid import DERIVATIVE_FILTER
+    gains = pid_tables["gains"]
+    for key in _downstream_keys(parameters, cfg):
+        sel = gains
+        for a, v in key.items():
+            sel = sel[sel[a].astype(str) == v]
+        row = sel.iloc[0]
+        if not bool(row["stable"]):
+            continue
+        J, phi = geometry(key, coefficients)
+        beta, eta, omega, zeta = nominal_of(parameters, key)
+        cl = pid_closed_loop(arm_state_space(beta, eta, omega, zeta, J, phi),
+                             row["kp"], row["ki"], row["kd"], DERIVATIVE_FILTER)
+        assert classify(np.linalg.eigvals(cl.A)) == "stable", key
+
+
+# ---------------------------------------------------------------------------------------------
+# montecarlo
+# ---------------------------------------------------------------------------------------------
+def test_montecarlo_draws_and_verdicts(cfg, parameters, coefficients):
+    from replication.analysis.montecarlo import draw_plants
+    from replication.stages import montecarlo as stage
+    mc = cfg["montecarlo"]
+    zeta = cfg["readings"]["damping"][0]
+    assert cfg["readings"]["plant_parameters"][0] == "printed"
+    nominal = stage.nominal(parameters, {"plant_parameters": "printed", "damping": zeta,
+                                         **{a: "*" for a in MODAL_AXES}})
+    # the documented scheme: one generator, uniform factors in [1 - box, 1 + box], split in chunks
+    f = np.random.default_rng(mc["seed"]).uniform(1 - BOX, 1 + BOX, size=(mc["n"], 3, 2))
+    draws = [d for c in range(mc["chunks"]) for d in draw_plants(nominal, BOX, mc["n"], mc["seed"], c, mc["chunks"])]
+    assert [k for k, _ in draws] == list(range(mc["n"]))
+    assert [k for k, _ in draw_plants(nominal, BOX, mc["n"], mc["seed"], 0, 1)] == list(range(mc["n"]))
+    w = np.logspace(-3, 4, 400)
+    for k, G in draws:
+        for name, nom in (("beta", BETA), ("eta", ETA), ("omega", OMEGA)):
+            ratio = np.asarray(getattr(G, name)) / np.asarray(nom)
+            assert np.all((ratio >= 1 - BOX) & (ratio <= 1 + BOX)), (k, name, ratio)
+        np.testing.assert_allclose([G.beta, G.eta, G.omega], np.asarray([BETA, ETA, OMEGA]) * f[k], rtol=1e-14)
+        assert G.zeta == zeta
+    rows = pd.concat([stage.compute_chunk(cfg, parameters, coefficients, None, c) for c in range(mc["chunks"])])
+    assert len(rows) == mc["n"] * 2 * len(cfg["readings"]["loop"])
+    plants = dict(draws)
+    for r in rows.itertuples():
+        G = plants[r.index]
+        Gl = loop_for(r.loop, G.beta, G.eta, G.omega, zeta, J_TOT, (2.0, -2.0))
+        K = k40_ss() if r.controller == "eq40" else k44_ss()
+        p = np.linalg.eigvals(closed_loop(Gl, K).A)
+        assert bool(r.stable) == (classify(p) == "stable"), (r.index, r.controller, r.loop)
+        assert r.max_real_pole == pytest.approx(p.real.max(), abs=1e-7 * np.abs(p).max())
+        if r.stable and r.loop == "literal":
+            s = 1j * w
+            m = loop_maps_at(np.moveaxis(eq41_at(G.beta, G.eta, G.omega, zeta, s), -1, 0),
+                             np.moveaxis((eq40_at if r.controller == "eq40" else eq44_at)(s), -1, 0))
+            assert r.peak_WpS == pytest.approx(sigma_max(wp_at(s)[:, None, None] * m["S"]).max(), rel=1e-7)
