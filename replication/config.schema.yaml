@@ -144,6 +144,24 @@ properties:
         maximum: 1000
         description: Extra points within +-3 % of every pole and zero of the nominal and corner plants.
         default: 24
+      figure_points:
+        type: integer
+        minimum: 50
+        maximum: 200000
+        description: Log-spaced points of the Fig. 6 curves (literal plant reading), before the refinement.
+        default: 1500
+      figure_dense:
+        type: integer
+        minimum: 0
+        maximum: 1000
+        description: Extra points at each pole and zero for the Fig. 6 curves.
+        default: 8
+      envelope_bins:
+        type: integer
+        minimum: 10
+        maximum: 100000
+        description: Log-frequency bins of the l_1(omega) envelope table (binned maxima keep the peaks).
+        default: 400
   mu_grid:
     type: object
     additionalProperties: false
@@ -153,6 +171,12 @@ properties:
       w_min: {type: number, exclusiveMinimum: 0, description: "Lowest frequency, rad/s.", default: 0.001}
       w_max: {type: number, exclusiveMinimum: 0, description: "Highest frequency, rad/s.", default: 10000.0}
       n_points: {type: integer, minimum: 50, maximum: 100000, description: Log-spaced points., default: 800}
+      limit_points:
+        type: integer
+        minimum: 50
+        maximum: 200000
+        description: Log-spaced points over [w_min, w_max] of the controller-independent limit S + T = I puts on the weights.
+        default: 2000
   synthesis:
     type: object
     additionalProperties: false
@@ -167,6 +191,20 @@ properties:
         exclusiveMaximum: 1
         description: A reduction is accurate when ||K - K_r||_inf <= this fraction of ||K||_inf (Fig. 15).
         default: 0.1
+      w_min: {type: number, exclusiveMinimum: 0, description: "Lowest frequency of the DK grid, rad/s.", default: 0.001}
+      w_max: {type: number, exclusiveMinimum: 0, description: "Highest frequency of the DK grid, rad/s.", default: 10000.0}
+      n_dense:
+        type: integer
+        minimum: 0
+        maximum: 1000
+        description: Extra DK-grid points around each pole magnitude of the nominal plant.
+        default: 15
+      spread:
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        description: The extra DK-grid points span (1 +- spread) times each pole magnitude.
+        default: 0.03
   montecarlo:
     type: object
     additionalProperties: false
@@ -176,6 +214,44 @@ properties:
       n: {type: integer, minimum: 1, maximum: 1000000, description: Plants drawn., default: 200}
       chunks: {type: integer, minimum: 1, maximum: 1000, description: Independent jobs the plants split into., default: 4}
       seed: {type: integer, minimum: 0, description: Seed of the draws., default: 2026}
+      horizon: {type: number, exclusiveMinimum: 0, description: "Simulated time of each drawn plant's step, s.", default: 20.0}
+      n_steps: {type: integer, minimum: 10, maximum: 1000000, description: Time samples of that step., default: 1001}
+      w_min: {type: number, exclusiveMinimum: 0, description: "Lowest frequency of the peak |W_p S| grid, rad/s.", default: 0.001}
+      w_max: {type: number, exclusiveMinimum: 0, description: "Highest frequency of that grid, rad/s.", default: 10000.0}
+      n_points: {type: integer, minimum: 10, maximum: 100000, description: Log-spaced points of that grid., default: 400}
+  time_response:
+    type: object
+    additionalProperties: false
+    description: Step responses of Figs. 7, 11, 12, 14 and 16-18 and how the spec of Eq. 39 is read.
+    default: {}
+    properties:
+      horizon: {type: number, exclusiveMinimum: 0, description: "Simulated time, s.", default: 20.0}
+      n_steps: {type: integer, minimum: 10, maximum: 1000000, description: Time samples (uniform grid from 0)., default: 2001}
+      ss_error_fraction:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        description: '"Zero steady-state error" is read as |e(t_end)| <= this fraction of theta_d (a stated choice).'
+        default: 0.01
+      higher_mode_tol:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        description: Mode 3 is negligible when it changes theta and y(l) by less than this fraction of their peaks.
+        default: 0.05
+  pid:
+    type: object
+    additionalProperties: false
+    description: The PID of App. C and its tuning search.
+    default: {}
+    properties:
+      derivative_filter: {type: number, exclusiveMinimum: 0, description: "Pole N of the derivative filter s / (1 + s / N), rad/s.", default: 100.0}
+      tuning_samples:
+        type: integer
+        minimum: 10
+        maximum: 100000
+        description: Time samples of each simulation of the tuning search (the final design uses the time_response grid).
+        default: 401
   comparison:
     type: object
     additionalProperties: false

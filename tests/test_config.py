@@ -97,3 +97,30 @@ def test_equivalent_configurations_are_identical_key_order_included(tmp_path):
     for other in (load_config(empty), load_config(reordered)):
         assert other == full
         assert yaml.safe_dump(other, sort_keys=False) == yaml.safe_dump(full, sort_keys=False)
+
+
+def _leaves(schema, path=""):
+    for key, sub in schema.get("properties", {}).items():
+        if "properties" in sub:
+            yield from _leaves(sub, f"{path}{key}.")
+        else:
+            yield f"{path}{key}", sub
+
+
+def test_every_tuning_constant_has_a_schema_entry_and_both_configs_load():
+    """Horizons, step counts, grids and tolerances of the stages are config keys with a type, a range,
+    a default and a description; config/config.yaml and config/fast.yaml both validate."""
+    from replication.config import load_schema
+    leaves = dict(_leaves(load_schema()))
+    for key in ("time_response.horizon", "time_response.n_steps", "time_response.ss_error_fraction",
+                "time_response.higher_mode_tol", "pid.derivative_filter", "pid.tuning_samples",
+                "montecarlo.horizon", "montecarlo.n_steps", "montecarlo.w_min", "montecarlo.w_max",
+                "montecarlo.n_points", "mu_grid.limit_points", "synthesis.w_min", "synthesis.w_max",
+                "synthesis.n_dense", "synthesis.spread", "grid.figure_points", "grid.figure_dense",
+                "grid.envelope_bins"):
+        s = leaves[key]
+        assert {"type", "description", "default"} <= set(s), key
+        assert {"minimum", "exclusiveMinimum"} & set(s), key
+    for name in ("config.yaml", "fast.yaml"):
+        c = load_config(REPO / "config" / name)
+        assert c["time_response"]["n_steps"] >= 10 and c["pid"]["derivative_filter"] > 0

@@ -13,10 +13,6 @@ from scipy.optimize import minimize
 from ..robust.lti import is_stable
 from .timeresp import simulate
 
-#: Derivative filter pole [rad/s].
-DERIVATIVE_FILTER = 100.0
-
-
 @dataclass(frozen=True)
 class PIDTuning:
     """A tuned PID and its step response on the tuning plant.
@@ -42,17 +38,21 @@ class PIDTuning:
     stable: bool
 
 
-def pid_loop(P_theta, kp, ki, kd):
+def pid_loop(P_theta, kp, ki, kd, derivative_filter):
     """Closed loop theta_d -> [theta, tau] of the PID around the SISO plant tau -> theta.
 
     Parameters
     ----------
     P_theta : control.StateSpace
         One input (tau), first output theta (other outputs, e.g. y(l), are carried along).
+    kp, ki, kd : float
+        Gains of tau = Kp e + Ki int e dt - Kd s / (1 + s / N) theta.
+    derivative_filter : float
+        N [rad/s] (config ``pid.derivative_filter``).
     """
     P = control.ss(P_theta)
     C_e = control.tf([kp, ki], [1, 0])                                   # on the error
-    C_y = control.tf([kd, 0], [1 / DERIVATIVE_FILTER, 1])                # on the measurement
+    C_y = control.tf([kd, 0], [1 / derivative_filter, 1])                # on the measurement
     Ce, Cy = control.ss(C_e), control.ss(C_y)
     ny = P.noutputs
     # states: plant, Ce, Cy; inputs: theta_d; outputs: plant outputs + tau
@@ -71,8 +71,9 @@ def pid_loop(P_theta, kp, ki, kd):
     return control.ss(A, B, C, D)
 
 
-def itae_and_torque(P_theta, gains, theta_d, t):
-    sys = pid_loop(P_theta, *gains)
+def itae_and_torque(P_theta, gains, theta_d, t, derivative_filter):
+    """ITAE of the angle, peak |tau|, stability and outputs of :func:`pid_loop` for a step to ``theta_d``."""
+    sys = pid_loop(P_theta, *gains, derivative_filter)
     stable = is_stable(sys)
     if not stable:
         return np.inf, np.inf, False, None
@@ -81,27 +82,40 @@ def itae_and_torque(P_theta, gains, theta_d, t):
     return float(np.trapezoid(t * np.abs(e), t)), float(np.max(np.abs(y[-1]))), True, y
 
 
-#: Samples of the tuning simulations (the ZOH discretisation is exact at any step; the
-#: final design is evaluated on the caller's grid).
-TUNING_SAMPLES = 401
-
-
-def tune_pid(P_theta, theta_d, t, budget, grid=7):
+def tune_pid(P_theta, theta_d, t, budget, derivative_filter, tuning_samples, grid=7):
     """Minimum-ITAE PID with max |tau| <= ``budget``.
 
     Deterministic: a log grid of ``grid``^3 gain triples (Kp in 1e-2..1e2,
     Ki in 1e-3..1e1, Kd in 1e-2..1e2) seeds Nelder-Mead on log gains from the three
     best stable points; the budget is a quadratic penalty.
 
+    Parameters
+    ----------
+    P_theta : control.StateSpace
+        tau -> [theta, ...] (see :func:`pid_loop`).
+    theta_d : float
+        Step [rad].
+    t : numpy.ndarray
+        Uniform time grid of the final evaluation [s].
+    budget : float
+        Peak torque allowed [N m].
+    derivative_filter : float
+        N of :func:`pid_loop` [rad/s] (config ``pid.derivative_filter``).
+    tuning_samples : int
+        Samples of each simulation of the search over ``t``'s span (the ZOH discretisation is
+        exact at any step; the final design is evaluated on ``t``; config ``pid.tuning_samples``).
+    grid : int
+        Gain-grid points per axis.
+
     Returns
     -------
     PIDTuning
         ``stable`` is False when no grid point stabilises the loop.
     """
-    t_tune = np.linspace(t[0], t[-1], TUNING_SAMPLES)
+    t_tune = np.linspace(t[0], t[-1], tuning_samples)
 
     def cost(lg):
-        itae, peak, stable, _ = itae_and_torque(P_theta, np.exp(lg), theta_d, t_tune)
+        itae, peak, stable, _ = itae_and_torque(P_theta, np.exp(lg), theta_d, t_tune, derivative_filter)
         if not stable:
             return np.inf
         return itae * (1 + 1e3 * max(0.0, peak / budget - 1) ** 2)
@@ -124,7 +138,7 @@ def tune_pid(P_theta, theta_d, t, budget, grid=7):
         if np.isfinite(r.fun) and (best is None or r.fun < best.fun):
             best = r
     kp, ki, kd = np.exp(best.x)
-    itae, peak, stable, _ = itae_and_torque(P_theta, (kp, ki, kd), theta_d, t)
+    itae, peak, stable, _ = itae_and_torque(P_theta, (kp, ki, kd), theta_d, t, derivative_filter)
     return PIDTuning(float(kp), float(ki), float(kd), itae, peak, float(budget), stable)
 
 

@@ -9,9 +9,6 @@ import scipy.linalg
 from ..robust.lti import stability_class
 from .loops import closed_loop_maps, closed_loop_poles
 
-#: Simulation horizon [s] and number of samples of the step responses.
-HORIZON = 20.0
-N_STEPS = 2001
 
 
 @dataclass(frozen=True)
@@ -52,6 +49,11 @@ def step_metrics(t, y, target, stable):
     outside = np.flatnonzero(np.abs(y - target) > 0.02 * abs(target))
     settle = t[outside[-1]] if outside.size else 0.0
     return StepMetrics(float(over), float(rise), float(settle), float(target - y[-1]), True)
+
+
+def time_grid(horizon, n_steps):
+    """Uniform time grid 0..``horizon`` [s] of ``n_steps`` samples (config ``time_response``)."""
+    return np.linspace(0.0, horizon, n_steps)
 
 
 def simulate(sys, t, u):

@@ -7,7 +7,8 @@ import pandas as pd
 from ..analysis.frequency import closed_loop_frequency_data
 from ..analysis.loops import closed_loop_poles, loop_plant
 from ..analysis.montecarlo import draw_plants
-from ..analysis.timeresp import responses
+from ..analysis.timeresp import responses, time_grid
+from ..robust.lti import refined_grid
 from ..robust.lti import stability_class
 from ..claims.readings import literal_plant_reading
 from ..claims.registry import entry
@@ -28,8 +29,8 @@ def compute_chunk(config, parameters, coefficients, ours, chunk, registry=None):
     if ours is not None:
         Ks["ours"] = ours
     theta_d = np.deg2rad(float(entry("fig11.step_input", registry).published))
-    t = np.linspace(0.0, 20.0, 1001)
-    omega = np.logspace(-3, 4, 400)
+    t = time_grid(mc["horizon"], mc["n_steps"])
+    omega = refined_grid(mc["w_min"], mc["w_max"], mc["n_points"])
     rows = []
     for k, G in draw_plants(G0, paper.uncertainty_box(config, registry), mc["n"], mc["seed"], chunk, mc["chunks"]):
         for loop in config["readings"]["loop"]:

@@ -9,6 +9,7 @@ from ..analysis.frequency import closed_loop_frequency_data, mu_grid, n_matrix, 
 from ..analysis.loops import closed_loop_poles, loop_plant
 from ..claims.readings import axis_values, downstream_plant_readings, is_literal
 from ..robust import mussv, stability_class
+from ..robust.lti import refined_grid
 from ..tables import quantities_frame, quantity_row
 from .chain import arm_geometry, nominal, published_controllers, weights
 
@@ -58,7 +59,8 @@ def compute(config, parameters, coefficients, registry=None, ours=None):
     if ours is not None:
         others["ours"] = ours
     # controller-independent limit of the printed weights
-    wl = np.logspace(-3, 4, 2000)
+    g = config["mu_grid"]
+    wl = refined_grid(g["w_min"], g["w_max"], g["limit_points"])
     lim = weight_limit(Wm, Wp, wl)
     bands = _bands(wl, lim > 1)
     band_txt = ", ".join(f"{lo:.3g}-{hi:.3g}" for lo, hi in bands) + " rad/s" if bands else "none"

@@ -51,12 +51,9 @@ def weight_parameters(entry_id, registry=None):
     return dict(entry(entry_id, registry).parameters)
 
 
-#: "Zero steady-state error" is taken as |e| <= 1 % of theta_d (a stated choice).
-SS_ERROR_FRACTION = 0.01
-
-
-def spec(registry=None):
-    """The spec of Sec. 4.2 (Eq. 39) from the registry.
+def spec(config, registry=None):
+    """The spec of Sec. 4.2 (Eq. 39) from the registry, with the configured reading of
+    "zero steady-state error" (``time_response.ss_error_fraction``).
 
     Returns
     -------
@@ -69,4 +66,4 @@ def spec(registry=None):
     return {"overshoot": parse_number(entry("spec.overshoot", registry).published),
             "rise_time_printed": parse_number(rise.published),
             "rise_time": parse_number(rise.published) * (1 + rise.tolerance),
-            "ss_error_fraction": SS_ERROR_FRACTION}
+            "ss_error_fraction": float(config["time_response"]["ss_error_fraction"])}

@@ -11,7 +11,7 @@ from ..analysis.pid import pid_loop, total_variation_excess, tune_pid
 from ..claims.readings import axis_values, downstream_plant_readings, is_literal
 from ..claims.registry import entry
 from ..tables import quantities_frame, quantity_row
-from ..analysis.timeresp import HORIZON, N_STEPS, responses, simulate
+from ..analysis.timeresp import responses, simulate, time_grid
 from .chain import arm_geometry, nominal, published_controllers
 from . import paper
 
@@ -29,8 +29,10 @@ def compute(config, parameters, coefficients, registry=None):
     """Tables of the pid stage: ``quantities``, ``gains`` and ``curves`` (literal plant reading)."""
     Kh = published_controllers(registry)["eq44"]
     theta_d = np.deg2rad(float(entry("fig11.step_input", registry).published))
-    t = np.linspace(0.0, HORIZON, N_STEPS)
-    sp = paper.spec(registry)
+    tr, pc = config["time_response"], config["pid"]
+    horizon = tr["horizon"]
+    t = time_grid(horizon, tr["n_steps"])
+    sp = paper.spec(config, registry)
     rd = config["readings"]
     rows, gains, curves = [], [], []
     for pr in downstream_plant_readings(rd):
@@ -44,10 +46,10 @@ def compute(config, parameters, coefficients, registry=None):
             budget = torque_budget(J, theta_d, sp["rise_time_printed"])
             source = (f"4 J theta_d / t_r^2 with t_r = {sp['rise_time_printed']:g} s (the robust loop is unstable, so its peak "
                       "torque is no budget)")
-        tun = tune_pid(arm, theta_d, t, budget)
+        tun = tune_pid(arm, theta_d, t, budget, pc["derivative_filter"], pc["tuning_samples"])
         gains.append({**axis_values(pr), "kp": tun.kp, "ki": tun.ki, "kd": tun.kd, "itae": tun.itae,
                       "peak_torque": tun.peak_torque, "budget": budget, "stable": tun.stable})
-        method = (f"minimum ITAE over {HORIZON:g} s, peak |tau| <= {budget:.3g} N m ({source}); "
+        method = (f"minimum ITAE over {horizon:g} s, peak |tau| <= {budget:.3g} N m ({source}); "
                   f"Kp = {tun.kp:.4g}, Ki = {tun.ki:.4g}, Kd = {tun.kd:.4g}")
         is_base = is_literal(pr, rd)
         if not tun.stable:
@@ -61,11 +63,11 @@ def compute(config, parameters, coefficients, registry=None):
                 rows.append(quantity_row(q, UNDEFINED, pr, evidence=ev))
             continue
         rows.append(quantity_row("pid_kp", tun.kp, pr, evidence=method))
-        y = simulate(pid_loop(arm, tun.kp, tun.ki, tun.kd), t, np.full((1, t.size), theta_d))
+        y = simulate(pid_loop(arm, tun.kp, tun.ki, tun.kd, pc["derivative_filter"]), t, np.full((1, t.size), theta_d))
         th_p, tip_p, tau_p = y[0], y[1], y[2]
         e_ss = theta_d - th_p[-1]
         rows.append(quantity_row("pid_has_ss_error", bool(abs(e_ss) > sp["ss_error_fraction"] * theta_d), pr,
-                                 evidence=f"PID steady-state error {np.rad2deg(e_ss):.3g} deg after {HORIZON:g} s "
+                                 evidence=f"PID steady-state error {np.rad2deg(e_ss):.3g} deg after {horizon:g} s "
                                           f"(error if > {100 * sp['ss_error_fraction']:g} % of theta_d); {method}"))
         if s_r:
             osc_a = total_variation_excess(th_p) > total_variation_excess(th_r)

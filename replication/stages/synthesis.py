@@ -26,9 +26,12 @@ from .chain import nominal, published_controllers, weights
 REDUCED_ORDERS = (2, 3)
 
 
-def dk_grid(G, n_points):
-    """Log grid over 1e-3..1e4 rad/s plus 15 points within 3 % of each pole of G."""
-    return refined_grid(1e-3, 1e4, n_points, [relative_cluster(p, 0.97, 1.03, 15) for p in np.abs(poles(G)) if p > 0])
+def dk_grid(G, sy):
+    """Log grid over [w_min, w_max] of config ``synthesis`` plus ``n_dense`` points within
+    +-``spread`` of each pole magnitude of G."""
+    return refined_grid(sy["w_min"], sy["w_max"], sy["n_points"],
+                        [relative_cluster(p, 1 - sy["spread"], 1 + sy["spread"], sy["n_dense"])
+                         for p in np.abs(poles(G)) if p > 0])
 
 
 def fitted_weight(G, box, order=2):
@@ -68,7 +71,7 @@ def compute(config, parameters, registry=None):
                        f"|W_fit| / |W_m of Eq. 38| ranges {ratio.min():.3g}..{ratio.max():.3g}")
                 rows.append(quantity_row("ucover_over_eq38_max", float(ratio.max()), r, evidence=wev))
             P = generalized_plant(plant_ss(G), Wm, Wp)
-            omega = dk_grid(G, sy["n_points"])
+            omega = dk_grid(G, sy)
             print(f"musyn: {label(r)}", flush=True)
             try:
                 res = musyn(P, 2, 2, [[2, 2], [2, 2]], omega, max_iter=sy["max_iter"], verbose=True)

@@ -15,17 +15,13 @@ from ..analysis.loops import closed_loop_poles, loop_plant
 from ..claims.readings import downstream_plant_readings, is_literal
 from ..claims.registry import entry
 from ..tables import quantities_frame, quantity_row
-from ..analysis.timeresp import HORIZON, N_STEPS, decays, responses, step_metrics
+from ..analysis.timeresp import decays, responses, step_metrics, time_grid
 from . import paper
 from .chain import arm_geometry, nominal, perturbed, published_controllers
 
 QUANTITIES = ("overshoot_nominal", "rise_time_nominal", "ss_error_nominal", "settling_time_nominal",
               "peak_torque_nominal", "spec_met_nominal", "spec_met_perturbed", "tip_vibration_suppressed",
               "tip_perturbed_larger", "torque_perturbed_larger", "higher_modes_negligible")
-
-
-#: Mode 3 is negligible when it changes theta and y(l) by less than this fraction of their peaks.
-HIGHER_MODE_TOL = 0.05
 
 
 def higher_modes(config, K, theta_d, t, registry=None):
@@ -57,9 +53,10 @@ def higher_modes(config, K, theta_d, t, registry=None):
                            f"{'stable' if s3 else 'unstable'}: the comparison needs both stable")
     d_th = np.max(np.abs(th3 - th2)) / np.max(np.abs(th2))
     d_tip = np.max(np.abs(tip3 - tip2)) / max(np.max(np.abs(tip2)), 1e-300)
-    return bool(max(d_th, d_tip) <= HIGHER_MODE_TOL), (
+    tol = config["time_response"]["higher_mode_tol"]
+    return bool(max(d_th, d_tip) <= tol), (
         f"adding mode 3 changes theta by {100 * d_th:.2g} % and y(l) by {100 * d_tip:.2g} % of their peaks "
-        f"(negligible if <= {100 * HIGHER_MODE_TOL:g} %)")
+        f"(negligible if <= {100 * tol:g} %)")
 
 
 def spec_met(m, theta_d, sp):
@@ -71,8 +68,9 @@ def compute(config, parameters, coefficients, registry=None):
     """Tables of the timeresp stage: ``quantities`` and ``curves`` (literal plant reading, physical loop)."""
     Ks = published_controllers(registry)
     theta_d = np.deg2rad(float(entry("fig11.step_input", registry).published))
-    t = np.linspace(0.0, HORIZON, N_STEPS)
-    sp = paper.spec(registry)
+    tr = config["time_response"]
+    t = time_grid(tr["horizon"], tr["n_steps"])
+    sp = paper.spec(config, registry)
     rd = config["readings"]
     rows, curves = [], []
     hm = None

@@ -13,8 +13,6 @@ from ..model.weights import magnitude, multiplicative_weight
 from . import paper
 from .plants import plants_from_table
 
-FIGURE_POINTS = 1500
-ENVELOPE_BINS = 400
 
 
 def W_m(registry=None):
@@ -35,7 +33,7 @@ def compute(config, parameters, registry=None):
     -------
     dict of pandas.DataFrame
         ``quantities``; ``envelope`` (l_1 and |W_m| per reading, the maximum of
-        l_1 in each of :data:`ENVELOPE_BINS` log-spaced bins);
+        l_1 in each of ``grid.envelope_bins`` log-spaced bins);
         ``violations`` (bands where l_1 > |W_m|); ``figure`` (every corner's
         elementwise relative error under the literal plant reading, for Fig. 6).
     """
@@ -66,7 +64,7 @@ def compute(config, parameters, registry=None):
             f"{errors.shape[1] * errors.shape[2]} entries)")))
         for lo, hi in check.bands:
             viol.append({**axis_values(r), "omega_lo": lo, "omega_hi": hi})
-        w_env, l1_env = binned_max(omega, check.l1, ENVELOPE_BINS)
+        w_env, l1_env = binned_max(omega, check.l1, g["envelope_bins"])
         env.append(pd.DataFrame({**axis_values(r), "omega": w_env, "l1": l1_env,
                                  "W_m": magnitude(Wm, w_env)}))
     rows.append(quantity_row("W_u_gain", config["weights"]["W_u"],
@@ -81,11 +79,11 @@ def figure_curves(config, parameters, registry=None):
     """Elementwise relative errors of every corner plant for Fig. 6.
 
     Uses the literal plant reading (first configured options), on a
-    log grid of :data:`FIGURE_POINTS` points; one column per plant and entry.
+    log grid of ``grid.figure_points`` points (refined by ``grid.figure_dense``); one column per plant and entry.
     """
     nominal, corners = plants_from_table(parameters, literal_plant_reading(config["readings"]))
     g = config["grid"]
-    omega = frequency_grid([nominal] + corners, g["w_min"], g["w_max"], FIGURE_POINTS, 8)
+    omega = frequency_grid([nominal] + corners, g["w_min"], g["w_max"], g["figure_points"], g["figure_dense"])
     errors = relative_errors(nominal, corners, omega, "elementwise")
     data = {"omega": omega, "W_m": magnitude(W_m(registry), omega)}
     n = errors.shape[1]

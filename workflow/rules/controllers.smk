@@ -90,6 +90,7 @@ rule timeresp:
     params:
         readings=config["readings"],
         model=config["model"],
+        time_response=config["time_response"],
     log:
         "results/logs/timeresp.log",
     benchmark:
@@ -110,6 +111,8 @@ rule pid:
         curves="results/pid/curves.csv",
     params:
         readings=config["readings"],
+        time_response=config["time_response"],
+        pid=config["pid"],
     log:
         "results/logs/pid.log",
     benchmark:
