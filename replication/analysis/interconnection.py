@@ -2,12 +2,20 @@
 
 Inputs [w_Delta (n), w (n), u (n)], outputs [z_Delta (n), z_p (n), y (n)]:
 plant input u + w_Delta, tracking error e = w - G (u + w_Delta),
-z_Delta = W_m u, z_p = W_p e, y = e. Its lower LFT with u = K y is
+z_Delta = W_m u, z_p = W_p e, y = e. Its lower LFT with u = K y (SLICOT's
+convention, :func:`replication.robust.lti.lft_lower`) is
 
-    N = [[-W_m T_1, -W_m K S], [W_p S G, W_p S]]
+    N = [[-W_m T_1, W_m K S], [-W_p S G, W_p S]],   T_1 = K G (I + K G)^-1 = K S G
 
-(Skogestad and Postlethwaite, Eq. 8.32), the ``n12 = standard`` reading of Eq. 28;
-the minus signs leave mu unchanged.
+(checked numerically in ``tests/test_libraries.py``). That is N = M diag(-I, I) with
+M = [[W_m T_1, W_m K S], [W_p S G, W_p S]] the ``n12 = standard`` reading of Eq. 28
+(Skogestad and Postlethwaite, Eq. 8.32); diag(-I, I) is unitary and block-diagonal in
+the structure of Delta, so mu(N) = mu(M).
+
+The state space is written out rather than built with ``control.interconnect``: the two
+agree to one rounding unit (``tests/test_libraries.py``), but the DK-iteration with the
+ucover weight is sensitive to that last bit (the ``fig15.reduction`` verdict of two
+damped readings flips), so the written-out form, whose results the baseline records, stays.
 """
 
 import control

@@ -2,6 +2,7 @@
 
 from dataclasses import dataclass
 
+import control
 import numpy as np
 
 
@@ -13,7 +14,8 @@ class RootLocus:
     ----------
     gains : numpy.ndarray
     poles : numpy.ndarray
-        (len(gains), n) closed-loop poles per gain (unordered within a row).
+        (len(gains), n) closed-loop poles per gain, sorted into continuous branches
+        (``control.root_locus_map``); NaN where a branch has gone to infinity.
     unit_gain_poles : numpy.ndarray
         Poles at k = 1.
     max_real_unit_gain : float
@@ -38,12 +40,7 @@ def root_locus(num, den, gains=None):
     """
     num, den = np.atleast_1d(np.asarray(num, float)), np.atleast_1d(np.asarray(den, float))
     gains = np.unique(np.r_[np.logspace(-4, 4, 400) if gains is None else gains, 1.0])
-    n = len(den) - 1
-    rows = []
-    for k in gains:
-        c = np.polyadd(den, k * num)
-        r = np.roots(np.trim_zeros(c, "f"))
-        rows.append(np.r_[r, np.full(n - len(r), np.nan + 0j)])
-    poles = np.array(rows)
+    loci = np.asarray(control.root_locus_map(control.tf(num, den), gains).loci, dtype=complex)
+    poles = np.where(np.isfinite(loci), loci, np.nan + 0j)
     unit = np.roots(np.trim_zeros(np.polyadd(den, num), "f"))
     return RootLocus(gains, poles, unit, float(np.max(unit.real)))
