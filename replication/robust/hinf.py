@@ -11,6 +11,7 @@ import control
 import numpy as np
 import scipy.linalg
 import slycot
+from slycot.exceptions import SlycotArithmeticError
 
 from .lti import hinfnorm, invariant_zeros, is_stable, lft_lower, ssdata, stability_class
 
@@ -80,11 +81,19 @@ def _check_assumptions(A, B1, B2, C1, C2, D12, D21, tol):
 
 
 def _attempt(P, nmeas, ncon, gamma, dims):
+    """SB10FD at ``gamma``: (K, CL), or None when gamma is infeasible.
+
+    Infeasible means SB10FD's own arithmetic failure (a Riccati equation without a
+    stabilising solution, gamma too small, rank loss at a frequency: its INFO 1-9,
+    raised as :class:`slycot.exceptions.SlycotArithmeticError`), a closed loop that is
+    not stable, or a verified norm above gamma. Anything else (a parameter error, a
+    bug) propagates.
+    """
     n, m, np_ = dims
     A, B, C, D = ssdata(P)
     try:
         AK, BK, CK, DK, _ = slycot.sb10fd(n, m, np_, ncon, nmeas, gamma, A, B, C, D)
-    except Exception:
+    except SlycotArithmeticError:
         return None
     K = control.ss(AK, BK, CK, DK)
     CL = lft_lower(P, K, nmeas, ncon)

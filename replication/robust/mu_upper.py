@@ -14,6 +14,7 @@ scalar block); G is Hermitian and non-zero only on real blocks.
 
 import numpy as np
 import slycot
+from slycot.exceptions import SlycotArithmeticError
 from scipy.optimize import minimize
 
 _T_RANGE = 30.0  # |log scaling| searched by the two-block D-scaling
@@ -147,7 +148,7 @@ def ab13md(Ms, structure):
             continue
         try:
             bound, d, g, x = slycot.ab13md(Ms[k], nblock, itype, x)
-        except Exception:  # a warm start from a distant frequency can fail; retry cold
+        except SlycotArithmeticError:  # a warm start from a distant frequency can fail; retry cold
             bound, d, g, x = slycot.ab13md(Ms[k], nblock, itype)
         upper[k] = bound
         X[k] = np.diag(d)
