@@ -282,6 +282,20 @@ def check_lock(workdir):
                       "Snakemake process works here; clear it with `replicate -- --unlock`, then rerun")
 
 
+def rebuild_damaged(workdir, dry_run=False):
+    """Remove every table under ``results/`` that no longer matches its manifest (truncated,
+    overwritten, written by another tool), so the run rebuilds it and what depends on it; a
+    damaged table is never served."""
+    from .tables import damaged_tables, remove_table
+    for path, why in damaged_tables(Path(workdir) / "results"):
+        rel = path.relative_to(workdir)
+        if dry_run:
+            print(f"replicate: {rel}: {why}; a real run rebuilds it", file=sys.stderr)
+        else:
+            remove_table(path)
+            print(f"replicate: {rel}: {why}; removed, the run rebuilds it", file=sys.stderr)
+
+
 def run_forwarding_signals(cmd):
     """Run ``cmd`` in its own process group and forward SIGINT/SIGTERM to it, so that Snakemake
     shuts down by itself (releasing its lock, marking incomplete jobs) instead of being killed."""
@@ -328,6 +342,7 @@ def run_main(args, workdir):
     check_registry()
     if not ns.dry_run and "--unlock" not in extra:
         check_lock(workdir)
+    rebuild_damaged(workdir, dry_run=ns.dry_run)
     with tempfile.TemporaryDirectory(prefix="replicate-") as tmp:
         cfg_path = Path(tmp) / "config.yaml"
         cfg_path.write_text(yaml.safe_dump(config, sort_keys=False))

@@ -13,6 +13,10 @@ class RegistryError(ValueError):
     """An entry of the published-values registry is malformed."""
 
 
+class TableError(ValueError):
+    """A results table is missing, damaged (its content differs from its manifest) or malformed."""
+
+
 class ParameterError(ValueError):
     """A physical or model parameter is out of its admissible range."""
 

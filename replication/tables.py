@@ -6,6 +6,8 @@ number rests on (a pole, a band, a bound). Reading axes that do not affect a
 row are ``"*"``.
 """
 
+import hashlib
+import json
 import math
 from pathlib import Path
 
@@ -14,6 +16,7 @@ import numpy as np
 import pandas as pd
 
 from .claims.readings import ALL_AXES, ANY, _fmt
+from .errors import TableError
 from .files import atomic_write
 
 QUANTITY_COLUMNS = ("quantity", "index") + ALL_AXES + ("value", "text", "evidence")
@@ -55,9 +58,21 @@ def quantities_frame(rows):
 
 
 def read_quantities(path):
-    """Read a quantities table, keeping the axis columns as text."""
-    df = pd.read_csv(path, dtype={a: str for a in ALL_AXES} | {"text": str, "evidence": str},
-                     keep_default_na=False, na_values={"value": ["", "nan", "NaN"]})
+    """Read a quantities table (verified, :func:`read_table`), keeping the axis columns as text.
+
+    Raises
+    ------
+    TableError
+        If the table is damaged, lacks a column of :data:`QUANTITY_COLUMNS`, or holds a
+        non-numeric ``value`` or ``index``.
+    """
+    df = read_table(path, columns=QUANTITY_COLUMNS,
+                    dtype={a: str for a in ALL_AXES} | {"text": str, "evidence": str},
+                    keep_default_na=False, na_values={"value": ["", "nan", "NaN"]})
+    for col in ("value", "index"):
+        if not pd.api.types.is_numeric_dtype(df[col]):
+            raise TableError(f"table {path}: column {col!r}: expected numbers, got {df[col].dtype} "
+                             f"(e.g. {df[col].iloc[0]!r})")
     return df
 
 
@@ -71,10 +86,77 @@ def select(df, reading, axes):
     return df[mask]
 
 
-def read_table(path):
-    """Read a stage table, keeping reading-axis columns as text (``"0"``, ``"*"``, ``"exact"``)."""
+def _manifest_path(path):
+    path = Path(path)
+    return path.with_name(f".{path.name}.manifest.json")
+
+
+def table_problem(path):
+    """Why the table at ``path`` cannot be trusted, or None when it matches its manifest.
+
+    :func:`write_table` records each table's row count, columns and SHA-256 in a manifest
+    beside it; a table truncated, overwritten or edited since then no longer matches.
+    """
+    path = Path(path)
+    if not path.is_file():
+        return "missing"
+    mpath = _manifest_path(path)
+    try:
+        manifest = json.loads(mpath.read_text())
+    except FileNotFoundError:
+        return "no manifest (not written by this workflow's writer)"
+    except (json.JSONDecodeError, UnicodeDecodeError):
+        return "its manifest is unreadable"
+    digest = hashlib.sha256(path.read_bytes()).hexdigest()
+    if digest != manifest.get("sha256"):
+        return f"content differs from its manifest ({manifest.get('rows')} rows, sha256 {str(manifest.get('sha256'))[:12]})"
+    return None
+
+
+def damaged_tables(results):
+    """Tables under the ``results`` folder that do not match their manifests: (path, why) pairs."""
+    out = []
+    for path in sorted(Path(results).rglob("*.csv")):
+        problem = table_problem(path)
+        if problem:
+            out.append((path, problem))
+    return out
+
+
+def remove_table(path):
+    """Delete a table and its manifest (so that the workflow rebuilds it)."""
+    Path(path).unlink(missing_ok=True)
+    _manifest_path(path).unlink(missing_ok=True)
+
+
+def read_table(path, columns=None, **read_csv):
+    """Read a results table after verifying it against its manifest.
+
+    Reading-axis columns stay text (``"0"``, ``"*"``, ``"exact"``).
+
+    Parameters
+    ----------
+    path : str or Path
+    columns : sequence of str, optional
+        Columns the table must have.
+    **read_csv
+        Passed to :func:`pandas.read_csv` (``dtype`` is merged with the axis columns).
+
+    Raises
+    ------
+    TableError
+        One line naming the table: missing, damaged, or without an expected column.
+    """
+    problem = table_problem(path)
+    if problem:
+        raise TableError(f"table {path}: {problem}; rerun `replicate` to rebuild it")
     head = pd.read_csv(path, nrows=0).columns
-    return pd.read_csv(path, dtype={a: str for a in ALL_AXES if a in head})
+    dtype = {a: str for a in ALL_AXES if a in head} | dict(read_csv.pop("dtype", {}))
+    df = pd.read_csv(path, dtype=dtype, **read_csv)
+    missing = [c for c in (columns or ()) if c not in df.columns]
+    if missing:
+        raise TableError(f"table {path}: expected columns {list(columns)}, missing {missing}")
+    return df
 
 
 def write_tables(tables, output):
@@ -84,10 +166,20 @@ def write_tables(tables, output):
 
 
 def write_table(df, path):
-    """Write a CSV atomically (:func:`replication.files.atomic_write`): a crash mid-write
-    leaves no partial table at ``path``."""
-    with atomic_write(path) as tmp, open(tmp, "w", newline="") as fh:
-        df.to_csv(fh, index=False, float_format="%.12g")
+    """Write a CSV atomically (:func:`replication.files.atomic_write`) and its manifest.
+
+    A crash mid-write leaves no partial table at ``path``; the manifest
+    (``.<name>.manifest.json`` beside it: rows, columns, SHA-256) is written after the
+    table, so a table damaged later, or left without its manifest, is detected on read
+    (:func:`read_table`) and rebuilt by ``replicate``.
+    """
+    with atomic_write(path) as tmp:
+        with open(tmp, "w", newline="") as fh:
+            df.to_csv(fh, index=False, float_format="%.12g")
+        digest = hashlib.sha256(Path(tmp).read_bytes()).hexdigest()
+    manifest = {"rows": int(len(df)), "columns": [str(c) for c in df.columns], "sha256": digest}
+    with atomic_write(_manifest_path(path)) as tmp:
+        Path(tmp).write_text(json.dumps(manifest) + "\n")
 
 
 def state_space_table(sys):

@@ -4,12 +4,14 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pandas as pd
 import pytest
 
 from replication.tables import write_table
 
+REPO = Path(__file__).resolve().parent.parent
 
 
 class Boom(RuntimeError):
@@ -28,8 +30,10 @@ def test_crash_mid_write_leaves_no_partial_table(tmp_path, monkeypatch):
     monkeypatch.setattr(pd.DataFrame, "to_csv", exploding)
     with pytest.raises(Boom):
         write_table(pd.DataFrame({"a": [3, 4, 5]}), target)
-    assert target.read_text() == before                      # the old table is intact
-    assert [p.name for p in target.parent.iterdir()] == ["t.csv"]   # no temporary left behind
+    assert target.read_text() == before                      # the old table is intact ...
+    assert sorted(p.name for p in target.parent.iterdir()) == [".t.csv.manifest.json", "t.csv"]  # no temporary
+    from replication.tables import read_table
+    assert read_table(target)["a"].tolist() == [1, 2]        # ... and still matches its manifest
 
 
 @pytest.mark.slow
@@ -107,3 +111,97 @@ def test_registry_errors_are_found_before_anything_runs(tmp_path):
     entry_line = int(str(exc.value).split("(line ")[1].split(")")[0])
     assert entry_line < line                                    # the entry's first line, above its stage field
     check_registry(REGISTRY_PATH)                               # the package registry passes
+
+
+def _age_code(work, when):
+    """Date the copied code before the copied results, so only what a test changes is newer."""
+    import os
+    for name in ("Snakefile", "workflow", "replication"):
+        root = work / name
+        for f in ([root] if root.is_file() else [f for f in root.rglob("*") if f.is_file()]):
+            os.utime(f, (when, when))
+
+
+def _claims(path):
+    keep = ["id", "reading", "status", "replicated"]
+    return pd.read_csv(path / "results" / "claims.csv", keep_default_na=False)[keep].reset_index(drop=True)
+
+
+def _copy_run(ref_dir, work):
+    import shutil
+    shutil.copytree(ref_dir, work, copy_function=shutil.copy2, symlinks=True)
+
+
+def _replicate_in(work, cfg, *extra):
+    return subprocess.run([sys.executable, "-m", "replication.cli", "--configfile", str(cfg), "--cores", "2", *extra],
+                          cwd=work, capture_output=True, text=True, timeout=1200)
+
+
+@pytest.mark.slow
+def test_damaged_and_deleted_tables_are_rebuilt_never_served(tmp_path, fast_run):
+    """On a copy of a finished fast run: an equivalent configuration reruns nothing; a table
+    truncated at a line boundary, one overwritten with garbage and one deleted are each rebuilt
+    by the next `replicate`, which ends with exactly the clean run's claims."""
+    import yaml
+    ref_dir, cfg, _, _, ref = fast_run
+    assert ref.returncode == 0
+    reference = _claims(ref_dir)
+    work = tmp_path / "work"
+    _copy_run(ref_dir, work)
+    nothing = _replicate_in(work, cfg, "-n")
+    assert nothing.returncode == 0 and "Nothing to be done" in nothing.stdout + nothing.stderr, nothing.stdout[-3000:]
+
+    raw = yaml.safe_load(Path(cfg).read_text())                 # equivalent, keys reordered
+    reordered = tmp_path / "reordered.yaml"
+    reordered.write_text(yaml.safe_dump({k: (dict(reversed(list(v.items()))) if isinstance(v, dict) else v)
+                                         for k, v in reversed(list(raw.items()))}, sort_keys=False))
+    same = _replicate_in(work, reordered, "-n")
+    assert "Nothing to be done" in same.stdout + same.stderr, same.stdout[-3000:]
+
+    modal = work / "results" / "modal" / "quantities.csv"
+    lines = modal.read_text().splitlines(keepends=True)
+    assert len(lines) > 10
+    modal.write_text("".join(lines[: len(lines) // 2]))                                 # truncated at a line
+    r = _replicate_in(work, cfg)
+    assert r.returncode == 0 and "results/modal/quantities.csv" in r.stderr, r.stderr[-3000:]
+    pd.testing.assert_frame_equal(_claims(work), reference)
+
+    (work / "results" / "mu" / "quantities.csv").write_bytes(b"\x00\xff")              # garbage
+    r = _replicate_in(work, cfg)
+    assert r.returncode == 0 and "results/mu/quantities.csv" in r.stderr, r.stderr[-3000:]
+    pd.testing.assert_frame_equal(_claims(work), reference)
+
+    (work / "results" / "uncertainty" / "envelope.csv").unlink()                         # deleted
+    r = _replicate_in(work, cfg)
+    assert r.returncode == 0 and (work / "results" / "uncertainty" / "envelope.csv").is_file()
+    pd.testing.assert_frame_equal(_claims(work), reference)
+    assert not any(p.name.endswith(".tmp") for p in (work / "results").rglob("*"))
+
+
+@pytest.mark.slow
+def test_a_failed_stage_fails_every_run_until_it_succeeds(tmp_path, fast_run):
+    """A copy of the workflow whose pid script raises: the run exits 1 and so does the next
+    (its outputs are gone, and every output is a target); once fixed, the claims are the clean
+    run's. (Modification times only: the copied workflow has other paths than the run's.)"""
+    import shutil
+    ref_dir, cfg, _, _, ref = fast_run
+    assert ref.returncode == 0
+    work = tmp_path / "work"
+    _copy_run(ref_dir, work)
+    for name in ("Snakefile", "workflow", "replication"):
+        src = REPO / name
+        (shutil.copytree(src, work / name, copy_function=shutil.copy2, ignore=shutil.ignore_patterns("__pycache__"))
+         if src.is_dir() else shutil.copy2(src, work / name))
+    _age_code(work, (work / "results" / "claims.csv").stat().st_mtime - 3600)
+    run = lambda: _replicate_in(work, cfg, "--", "--rerun-triggers", "mtime")
+    script = work / "workflow" / "scripts" / "pid.py"
+    original = script.read_text()
+    script.write_text('raise RuntimeError("injected failure")\n' + original)
+    failed = run()
+    assert failed.returncode == 1 and "injected failure" in failed.stdout + failed.stderr
+    assert not (work / "results" / "pid" / "quantities.csv").exists()                # Snakemake removed it
+    assert run().returncode == 1                                                     # still failing: never 0
+    script.write_text(original)
+    fixed = run()
+    assert fixed.returncode == 0, fixed.stderr[-3000:]
+    pd.testing.assert_frame_equal(_claims(work), _claims(ref_dir))

@@ -256,6 +256,10 @@ def test_editing_a_module_reruns_exactly_its_importers_and_their_downstream(tmp_
                          ignore=shutil.ignore_patterns("__pycache__")) if src.is_dir() else shutil.copy2(src, work / name))
     for name in ("results", "figures", "report"):
         shutil.copytree(run_dir / name, work / name, copy_function=shutil.copy2)
+    old = (work / "results" / "claims.csv").stat().st_mtime - 3600      # the code predates the results
+    for f in [work / "Snakefile"] + [f for d in ("workflow", "replication", "config") for f in (work / d).rglob("*")
+                                      if f.is_file()]:
+        os.utime(f, (old, old))
     dry = lambda: replicate(work, "--configfile", str(cfg), "-n", "--cores", "1", "--", "--rerun-triggers", "mtime")
     before = dry()
     assert before.returncode == 0 and "Nothing to be done" in before.stdout + before.stderr, before.stdout[-2000:]

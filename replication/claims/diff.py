@@ -57,6 +57,11 @@ def read_claims(source):
         path = path / "claims.csv"
     if not path.is_file():
         raise FileNotFoundError(f"diff: expected a results directory, claims.csv or JSON baseline, got {str(source)!r}")
+    if path.suffix == ".csv":
+        from ..tables import table_problem
+        problem = table_problem(path)
+        if problem and not problem.startswith("no manifest"):     # tables of older revisions have none
+            raise ValueError(f"diff: {path}: {problem}")
     if path.suffix == ".json":
         try:
             df = pd.DataFrame(json.loads(path.read_text()))

@@ -1,6 +1,4 @@
 """Thin adapter: rule `montecarlo_chunk`."""
-import pandas as pd
-
 from replication.config import validate_config
 from replication.stages import montecarlo
 from replication.tables import read_table, state_space_from_table, write_table
@@ -8,7 +6,7 @@ from replication.tables import read_table, state_space_from_table, write_table
 p, inp = snakemake.params, snakemake.input  # noqa: F821
 cfg = validate_config({"readings": dict(p.readings), "model": dict(p.model), "weights": dict(p.weights),
                        "montecarlo": dict(p.montecarlo)})
-ctrl = pd.read_csv(inp.controller, dtype={"value": str})
+ctrl = read_table(inp.controller, dtype={"value": str})
 ours = state_space_from_table(ctrl) if len(ctrl) else None
 df = montecarlo.compute_chunk(cfg, read_table(inp.parameters), read_table(inp.coefficients), ours,
                               int(snakemake.wildcards.chunk))  # noqa: F821

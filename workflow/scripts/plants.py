@@ -1,14 +1,12 @@
 """Thin adapter: rule `plants`."""
-import pandas as pd
-
 from replication.config import validate_config
 from replication.claims.readings import MODAL_AXES
 from replication.stages import plants
-from replication.tables import write_table
+from replication.tables import read_table, write_table
 
 p = snakemake.params  # noqa: F821
 cfg = validate_config({"readings": dict(p.readings), "model": dict(p.model)})
-coefficients = pd.read_csv(snakemake.input.coefficients, dtype={a: str for a in MODAL_AXES})  # noqa: F821
+coefficients = read_table(snakemake.input.coefficients, dtype={a: str for a in MODAL_AXES})  # noqa: F821
 tables = plants.compute(cfg, coefficients)
 for name in ("quantities", "parameters", "poles"):
     write_table(tables[name], snakemake.output[name])  # noqa: F821

@@ -1,8 +1,6 @@
 """Thin adapter: rule `report`."""
 from pathlib import Path
 
-import pandas as pd
-
 from replication.config import validate_config
 from replication.files import atomic_write
 from replication.claims.readings import ALL_AXES
@@ -11,7 +9,7 @@ from replication.report.page import build_context, git_commit, render_report, ru
 from replication.tables import read_table
 
 inp, out, p = snakemake.input, snakemake.output, snakemake.params  # noqa: F821
-claims = pd.read_csv(inp.claims, dtype={a: str for a in ALL_AXES} | {"published": str, "replicated": str},
+claims = read_table(inp.claims, dtype={a: str for a in ALL_AXES} | {"published": str, "replicated": str},
                      keep_default_na=False)
 figures = {Path(f).stem: f for f in inp.figures}
 config = validate_config(dict(p.config))
@@ -19,7 +17,7 @@ tables = stage_tables({k: read_table(inp[k]) for k in ("history", "hsv", "unit_g
                                                    "mu_controllers", "synthesis")},
                       config)
 ctx = build_context(claims, load_registry(inp.registry), config, figures, commit=git_commit(p.basedir),
-                    montecarlo=pd.read_csv(inp.montecarlo), tables=tables,
+                    montecarlo=read_table(inp.montecarlo), tables=tables,
                     timings=rule_times(Path(inp.claims).parent / "benchmarks"))
 html = render_report(ctx)
 with atomic_write(out.html) as tmp:

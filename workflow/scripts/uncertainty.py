@@ -1,15 +1,13 @@
 """Thin adapter: rule `uncertainty`."""
-import pandas as pd
-
 from replication.config import validate_config
 from replication.claims.readings import PLANT_AXES
 from replication.stages import uncertainty
-from replication.tables import write_table
+from replication.tables import read_table, write_table
 
 p = snakemake.params  # noqa: F821
 cfg = validate_config({"readings": dict(p.readings), "model": dict(p.model), "grid": dict(p.grid),
                        "weights": dict(p.weights)})
-parameters = pd.read_csv(snakemake.input.parameters, dtype={a: str for a in PLANT_AXES})  # noqa: F821
+parameters = read_table(snakemake.input.parameters, dtype={a: str for a in PLANT_AXES})  # noqa: F821
 tables = uncertainty.compute(cfg, parameters)
 for name in ("quantities", "envelope", "violations", "figure"):
     write_table(tables[name], snakemake.output[name])  # noqa: F821
