@@ -205,6 +205,14 @@ properties:
         exclusiveMaximum: 1
         description: The extra DK-grid points span (1 +- spread) times each pole magnitude.
         default: 0.03
+      ucover_w_min: {type: number, exclusiveMinimum: 0, description: "Lowest frequency of the ucover fit and of its comparison with Eq. 38, rad/s.", default: 0.01}
+      ucover_w_max: {type: number, exclusiveMinimum: 0, description: "Highest frequency of that grid, rad/s.", default: 10000.0}
+      ucover_points: {type: integer, minimum: 10, maximum: 100000, description: Log-spaced points of the ucover fit (refined at the poles and zeros of the corner plants)., default: 300}
+      ucover_dense: {type: integer, minimum: 0, maximum: 1000, description: Extra ucover-grid points at each pole and zero., default: 6}
+      compare_points: {type: integer, minimum: 10, maximum: 100000, description: Log-spaced points of the comparison of the ucover weight with Eq. 38., default: 400}
+      bode_w_min: {type: number, exclusiveMinimum: 0, description: "Lowest frequency of the Fig. 15 Bode data and the comparison with Eq. 40, rad/s.", default: 0.0001}
+      bode_w_max: {type: number, exclusiveMinimum: 0, description: "Highest frequency of that grid, rad/s.", default: 1000.0}
+      bode_points: {type: integer, minimum: 10, maximum: 100000, description: Log-spaced points of that grid., default: 300}
   montecarlo:
     type: object
     additionalProperties: false
@@ -252,6 +260,39 @@ properties:
         maximum: 100000
         description: Time samples of each simulation of the tuning search (the final design uses the time_response grid).
         default: 401
+  controllers:
+    type: object
+    additionalProperties: false
+    description: Order analysis of the published controllers (Eqs. 40, 44).
+    default: {}
+    properties:
+      rank_tol_exact:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        description: Relative rank tolerance of the residues under controller_order=exact (numerical zero).
+        default: 1.0e-8
+      rank_tol_rounded:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        description: Relative rank tolerance under controller_order=rounded - residue singular values below this fraction of the largest are what two-decimal rounding of the zeros hides.
+        default: 0.05
+  rootlocus:
+    type: object
+    additionalProperties: false
+    description: Root loci of K_ij G*_ij (Figs. 8-9).
+    default: {}
+    properties:
+      k_min: {type: number, exclusiveMinimum: 0, description: Smallest loop gain of the locus., default: 0.0001}
+      k_max: {type: number, exclusiveMinimum: 0, description: Largest loop gain of the locus., default: 10000.0}
+      n_gains: {type: integer, minimum: 10, maximum: 100000, description: Log-spaced gains (k = 1 is always added)., default: 400}
+      similar_rtol:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        description: Off-diagonal loci are "similar" to the diagonal ones (Fig. 8 caption) when their unit-gain poles match within this fraction of the largest pole magnitude.
+        default: 0.1
   comparison:
     type: object
     additionalProperties: false

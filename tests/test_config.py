@@ -117,7 +117,10 @@ def test_every_tuning_constant_has_a_schema_entry_and_both_configs_load():
                 "montecarlo.horizon", "montecarlo.n_steps", "montecarlo.w_min", "montecarlo.w_max",
                 "montecarlo.n_points", "mu_grid.limit_points", "synthesis.w_min", "synthesis.w_max",
                 "synthesis.n_dense", "synthesis.spread", "grid.figure_points", "grid.figure_dense",
-                "grid.envelope_bins"):
+                "grid.envelope_bins", "synthesis.ucover_w_min", "synthesis.ucover_w_max", "synthesis.ucover_points",
+                "synthesis.ucover_dense", "synthesis.compare_points", "synthesis.bode_w_min", "synthesis.bode_w_max",
+                "synthesis.bode_points", "controllers.rank_tol_exact", "controllers.rank_tol_rounded",
+                "rootlocus.k_min", "rootlocus.k_max", "rootlocus.n_gains", "rootlocus.similar_rtol"):
         s = leaves[key]
         assert {"type", "description", "default"} <= set(s), key
         assert {"minimum", "exclusiveMinimum"} & set(s), key

@@ -91,7 +91,8 @@ AXES = {
         "controller_order", "Eq. 40 is called second order and Eq. 44 third order, but their residue "
         "matrices have rank 2 (nearly rank 1); the printed coefficients are rounded to two decimals.",
         {"exact": "the McMillan degree of the transfer matrices as printed",
-         "rounded": "residue singular values below 5 % of the largest count as rounding error"},
+         "rounded": "residue singular values below the fraction controllers.rank_tol_rounded of the largest "
+                    "count as rounding error"},
         "the order claims of Eqs. 40 and 44"),
     "n12": Axis(
         "n12", "Eq. 28 puts W_u K S in N_12; the standard multiplicative-input-uncertainty N (Skogestad and "

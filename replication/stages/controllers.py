@@ -8,19 +8,14 @@ from ..robust.lti import stability_class
 from ..tables import quantities_frame, quantity_row
 from .chain import published_controllers
 
-#: Relative rank tolerance of the ``controller_order=rounded`` reading: residue singular
-#: values below 5 % of the largest are within what two-decimal rounding of the zeros hides.
-ROUNDED_RANK_TOL = 0.05
-RANK_TOL = {"exact": 1e-8, "rounded": ROUNDED_RANK_TOL}
-
-
 def compute(config, registry=None):
     """Tables of the controllers stage: ``quantities`` and ``residues``."""
     Ks = published_controllers(registry)
+    tol = {opt: config["controllers"][f"rank_tol_{opt}"] for opt in ("exact", "rounded")}
     rows, res = [], []
     for name, K in Ks.items():
         for opt in config["readings"]["controller_order"]:
-            oa = order_analysis(K, RANK_TOL[opt])
+            oa = order_analysis(K, tol[opt])
             ev = "; ".join(f"residue at {p:.4g}: singular values {s[0]:.4g}, {s[1]:.3g} (ratio {s[1] / s[0]:.2g})"
                            for p, s in oa.residue_singular_values.items())
             rows.append(quantity_row(f"{name}_mcmillan_degree", oa.mcmillan_degree, {"controller_order": opt},

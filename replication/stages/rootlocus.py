@@ -11,17 +11,14 @@ from ..tables import quantities_frame, quantity_row
 from .chain import nominal, published_controllers
 
 PAIRS = ((1, 1), (2, 2), (2, 1), (1, 2))
-#: Off-diagonal loci are "similar" to the diagonal ones (Fig. 8 caption) when their
-#: unit-gain poles have the same stability class and match within this relative distance.
-SIMILAR_RTOL = 0.1
 
 
-def _loci(K, G):
+def _loci(K, G, gains):
     gs = g_star(G)
     out = {}
     for ij in PAIRS:
         L = siso_entry(K, *ij) * gs[ij]
-        out[ij] = root_locus(np.squeeze(L.num[0][0]), np.squeeze(L.den[0][0]))
+        out[ij] = root_locus(np.squeeze(L.num[0][0]), np.squeeze(L.den[0][0]), gains)
     return out
 
 
@@ -36,12 +33,15 @@ def _match(a, b):
 
 def compute(config, parameters, registry=None):
     """Tables of the rootlocus stage: ``quantities``, ``unit_gain`` and ``loci`` (literal reading)."""
+    rc = config["rootlocus"]
+    gains = np.logspace(np.log10(rc["k_min"]), np.log10(rc["k_max"]), rc["n_gains"])
+    similar_rtol = rc["similar_rtol"]
     Ks = published_controllers(registry)
     rows, unit, loci_rows = [], [], []
     for pr in downstream_plant_readings(config["readings"]):
         G = nominal(parameters, pr)
         for cname, K in Ks.items():
-            loci = _loci(K, G)
+            loci = _loci(K, G, gains)
             for ij, rl in loci.items():
                 unit.append({**axis_values(pr), "controller": cname, "pair": f"{ij[0]}{ij[1]}",
                              "max_real": rl.max_real_unit_gain, "class": stability_class(rl.unit_gain_poles)})
@@ -55,10 +55,10 @@ def compute(config, parameters, registry=None):
                 for off, dia in (((2, 1), (1, 1)), ((1, 2), (2, 2))):
                     same = (stability_class(loci[off].unit_gain_poles) == stability_class(loci[dia].unit_gain_poles))
                     dist = _match(loci[dia].unit_gain_poles, loci[off].unit_gain_poles)
-                    sim.append((same and dist <= SIMILAR_RTOL, off, dia, dist, same))
+                    sim.append((same and dist <= similar_rtol, off, dia, dist, same))
                 ok = all(s[0] for s in sim)
                 ev2 = "; ".join(f"K{o[0]}{o[1]}G*{o[0]}{o[1]} vs K{d[0]}{d[1]}G*{d[0]}{d[1]}: same class {same}, "
-                                f"unit-gain poles within {dist:.2g} (relative; similar if <= {SIMILAR_RTOL})"
+                                f"unit-gain poles within {dist:.2g} (relative; similar if <= {similar_rtol:g})"
                                 for _, o, d, dist, same in sim)
                 rows.append(quantity_row("eq40_offdiagonal_loci_similar", ok, pr, evidence=ev2))
             is_base = is_literal(pr, config["readings"])

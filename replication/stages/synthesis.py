@@ -34,10 +34,12 @@ def dk_grid(G, sy):
                          for p in np.abs(poles(G)) if p > 0])
 
 
-def fitted_weight(G, box, order=2):
-    """ucover's order-2 input-multiplicative weight for the 64 corner plants of G."""
+def fitted_weight(G, box, sy, order=2):
+    """ucover's order-2 input-multiplicative weight for the 64 corner plants of G, on the
+    ``ucover_*`` grid of config ``synthesis`` (``sy``)."""
     corners = corner_plants(G, box)
-    omega = frequency_grid([G] + corners, 1e-2, 1e4, 300, 6)
+    omega = frequency_grid([G] + corners, sy["ucover_w_min"], sy["ucover_w_max"], sy["ucover_points"],
+                           sy["ucover_dense"])
     r = ucover([plant_ss(c) for c in corners], plant_ss(G), order, omega=omega)
     return r
 
@@ -63,9 +65,9 @@ def compute(config, parameters, registry=None):
             if wopt == "printed":
                 Wm, wev = Wm_printed, "W_m of Eq. 38"
             else:
-                uc = fitted_weight(G, box)
+                uc = fitted_weight(G, box, sy)
                 Wm = uc.W
-                wd = np.logspace(-2, 4, 400)
+                wd = refined_grid(sy["ucover_w_min"], sy["ucover_w_max"], sy["compare_points"])
                 ratio = np.abs(ss_freqresp(Wm, wd)[0, 0]) / np.abs(ss_freqresp(Wm_printed, wd)[0, 0])
                 wev = (f"ucover weight (uncovered: {uc.uncovered.size} grid points with unbounded relative error); "
                        f"|W_fit| / |W_m of Eq. 38| ranges {ratio.min():.3g}..{ratio.max():.3g}")
@@ -104,7 +106,7 @@ def compute(config, parameters, registry=None):
                 f"||K - K_2||_inf / ||K||_inf = {errs[2]:.3g} (accurate if <= {sy['accuracy_tol']:g}), "
                 f"3rd order {errs[3]:.3g}; a-priori bound 2 sum(tail HSV) = {bound2:.3g}, "
                 f"||K||_inf = {hinfnorm(K)[0]:.4g}; full order {K.nstates}")))
-            wb = np.logspace(-4, 3, 300)
+            wb = refined_grid(sy["bode_w_min"], sy["bode_w_max"], sy["bode_points"])
             d40 = np.max(np.abs(ss_freqresp(Kr2, wb) - ss_freqresp(K40, wb))) / np.max(np.abs(ss_freqresp(K40, wb)))
             rows.append(quantity_row("reduced_vs_eq40", float(d40), r, evidence=(
                 "max over omega and entries of |K_2 - K_Eq40| / max |K_Eq40|; poles of K_2: " +

@@ -8,6 +8,7 @@ rule controllers:
         residues="results/controllers/residues.csv",
     params:
         readings=config["readings"],
+        controllers=config["controllers"],
     log:
         "results/logs/controllers.log",
     benchmark:
@@ -46,6 +47,7 @@ rule rootlocus:
         loci="results/rootlocus/loci.csv",
     params:
         readings=config["readings"],
+        rootlocus=config["rootlocus"],
     log:
         "results/logs/rootlocus.log",
     benchmark:

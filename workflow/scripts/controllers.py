@@ -3,7 +3,8 @@ from replication.config import validate_config
 from replication.stages import controllers
 from replication.tables import write_tables
 
-cfg = validate_config({"readings": dict(snakemake.params.readings)})  # noqa: F821
+p = snakemake.params  # noqa: F821
+cfg = validate_config({"readings": dict(p.readings), "controllers": dict(p.controllers)})
 tables = controllers.compute(cfg)
 write_tables(tables, snakemake.output)  # noqa: F821
 open(snakemake.log[0], "w").write(f"controllers: {len(tables['quantities'])} quantities\n")  # noqa: F821
