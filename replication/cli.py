@@ -340,6 +340,11 @@ def run_main(args, workdir):
     if "--rerun-incomplete" not in extra and "--ri" not in extra:
         snake.append("--rerun-incomplete")
     check_registry()
+    if not (workdir / "Snakefile").is_file():
+        # Outside a checkout the workflow of the installed package runs here (Snakemake's
+        # --directory): results/, figures/ and report/ are written in this folder.
+        print(f"replicate: running the workflow of {base} in {workdir} (results/, figures/, report/ go here)",
+              file=sys.stderr)
     if not ns.dry_run and "--unlock" not in extra:
         check_lock(workdir)
     rebuild_damaged(workdir, dry_run=ns.dry_run)

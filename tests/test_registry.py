@@ -1,6 +1,11 @@
 """The published-values registry: coverage, validation, printed-number parsing."""
 
+import re
+
 import pytest
+import yaml
+from hypothesis import given
+from hypothesis import strategies as st
 
 from replication.errors import RegistryError
 from replication.claims.registry import (REGISTRY_PATH, entry, load_registry, parse_number, parse_registry,
@@ -139,3 +144,29 @@ def test_a_second_load_of_an_edited_file_sees_the_edit(tmp_path):
     path.write_text(path.read_text(encoding="utf-8").replace('published: "1.88"', 'published: "1.87"', 1),
                     encoding="utf-8")
     assert printed_lambdas(load_registry(path))[0] == 1.87
+
+
+@given(tol=st.one_of(st.floats(), st.integers(-3, 3), st.text(max_size=4)))
+def test_tolerance_is_accepted_exactly_in_the_open_unit_interval(tol):
+    """Any value, NaN, infinities, integers and text included: only 0 < tolerance < 1 parses."""
+    text = GOOD.rstrip("\n") + f"\n  tolerance: {yaml.safe_dump(tol, default_flow_style=True).splitlines()[0]}\n"
+    value = yaml.safe_load(text)["entries"][0]["tolerance"]
+    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and 0 < value < 1
+    if ok:
+        assert parse_registry(text)[0].tolerance == value
+    else:
+        with pytest.raises(RegistryError, match=r"'a\.one' \(line \d+\).*tolerance"):
+            parse_registry(text)
+
+
+@given(number=st.floats(allow_nan=True, allow_infinity=True))
+def test_a_digits_claim_needs_a_printed_number(number):
+    """A `digits` claim's published value must be a printed decimal; nan, inf and exponents are not."""
+    shown = repr(number)
+    text = GOOD.replace('published: "1.15"', f'published: "{shown}"')
+    printed = re.fullmatch(r"-?\d+(\.\d+)?", shown) is not None
+    if printed:
+        assert parse_registry(text)[0].published == shown
+    else:
+        with pytest.raises(RegistryError, match="published"):
+            parse_registry(text)
