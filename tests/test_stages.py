@@ -520,7 +520,7 @@ def test_controllers_orders_and_residues(cfg):
         # the same degree from python-control's minimal realisation of the transfer matrix
         K = k40_ss() if name == "eq40" else k44_ss()
         assert control.minreal(K, verbose=False).nstates == exact
-        rounded = sum(int(np.sum(s >= stage.ROUNDED_RANK_TOL * s[0])) for s in sv.values())
+        rounded = sum(int(np.sum(s >= cfg["controllers"]["rank_tol_rounded"] * s[0])) for s in sv.values())
         assert rounded == len(poles)                      # rank-1 residues at the stated 5 % tolerance
         assert _q(q, f"{name}_mcmillan_degree", controller_order="rounded")["value"].item() == rounded
         assert _q(q, f"{name}_stability")["text"].item() == classify(poles) == "stable"
@@ -810,7 +810,7 @@ def test_pid_reported_loops(pid_tables, parameters, coefficients, cfg):
     """For every reading with a tuned PID: its closed loop rebuilt with python-control is stable, and
     its ITAE, peak torque and steady-state error are those reported; the budget is the bang-bang
     4 J theta_d / t_r^2 (t_r = 1.5 s) because Eq. 44 does not stabilise the arm there."""
-    from replication.analysis.pid import DERIVATIVE_FILTER
+    DERIVATIVE_FILTER = cfg["pid"]["derivative_filter"]
     gains, q = pid_tables["gains"], pid_tables["quantities"]
     t = np.linspace(0, 20, 2001)
     n_tuned = 0
@@ -849,7 +849,7 @@ def test_pid_reported_loops(pid_tables, parameters, coefficients, cfg):
                                        "strict Re < 0 test, the tables' rule |Re p| <= 1e-9 max(1, |p|) says "
                                        "marginal (reported, not fixed here)")
 def test_pid_tuned_loops_are_stable_by_the_tables_rule(pid_tables, parameters, coefficients, cfg):
-    from replication.analysis.pid import DERIVATIVE_FILTER
+    DERIVATIVE_FILTER = cfg["pid"]["derivative_filter"]
     gains = pid_tables["gains"]
     for key in _downstream_keys(parameters, cfg):
         sel = gains
