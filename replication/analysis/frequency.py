@@ -6,6 +6,7 @@ import numpy as np
 
 from ..robust import freqresp
 from ..robust.lti import refined_grid
+from ..settings import settings
 
 
 def mu_grid(config, poles):
@@ -24,7 +25,8 @@ def mu_grid(config, poles):
     numpy.ndarray
         Sorted, unique, positive frequencies [rad/s].
     """
-    g = config["mu_grid"]
+    config = settings(config)
+    g = config.mu_grid
     clusters = []
     for p in np.asarray(poles):
         if p.imag > 0 and g["w_min"] < p.imag < g["w_max"]:

@@ -11,6 +11,7 @@ from ..tables import select
 from ..model.weights import multiplicative_weight, performance_weight_coefficients
 from . import paper
 from .plants import plants_from_table
+from ..settings import settings
 
 
 def published_controllers(registry=None):
@@ -43,7 +44,8 @@ def arm_geometry(reading, coefficients, registry=None):
 
 def weights(config, registry=None):
     """(W_m, W_p, W_u) of Eqs. 38, 39 and the configured constant W_u."""
+    config = settings(config)
     Wm = multiplicative_weight(**paper.weight_parameters("eq38.W_m", registry))
     p = paper.weight_parameters("eq39.W_p", registry)
     Wp = performance_weight_coefficients(p["num_s"], p["num_0"], p["den_0"])
-    return Wm, Wp, float(config["weights"]["W_u"])
+    return Wm, Wp, float(config.weights.W_u)

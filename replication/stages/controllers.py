@@ -7,14 +7,16 @@ from ..analysis.controllers import order_analysis
 from ..robust.lti import stability_class
 from ..tables import quantities_frame, quantity_row
 from .chain import published_controllers
+from ..settings import settings
 
 def compute(config, registry=None):
     """Tables of the controllers stage: ``quantities`` and ``residues``."""
+    config = settings(config)
     Ks = published_controllers(registry)
-    tol = {opt: config["controllers"][f"rank_tol_{opt}"] for opt in ("exact", "rounded")}
+    tol = {opt: config.controllers[f"rank_tol_{opt}"] for opt in ("exact", "rounded")}
     rows, res = [], []
     for name, K in Ks.items():
-        for opt in config["readings"]["controller_order"]:
+        for opt in config.readings.controller_order:
             oa = order_analysis(K, tol[opt])
             ev = "; ".join(f"residue at {p:.4g}: singular values {s[0]:.4g}, {s[1]:.3g} (ratio {s[1] / s[0]:.2g})"
                            for p, s in oa.residue_singular_values.items())

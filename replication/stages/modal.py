@@ -9,6 +9,7 @@ from ..claims.readings import MODAL_AXES, modal_readings
 from ..claims.registry import printed as as_printed
 from ..tables import quantities_frame, quantity_row
 from . import paper
+from ..settings import settings
 
 COEFFICIENTS = ("lambda", "A", "A_eq7", "omega_cantilever", "Gamma", "omega", "alpha",
                 "gamma", "beta", "eta", "phi_tip", "int_phi", "int_x_phi", "int_phi2")
@@ -24,7 +25,8 @@ def compute(config, registry=None):
         reading and mode, with the beam data used), ``beam`` (beam data per
         ``beam_data`` reading).
     """
-    readings = config["readings"]
+    config = settings(config)
+    readings = config.readings
     sec = paper.section(config, registry)
     printed = paper.printed_beam(registry)
     m_p = paper.payload_mass(config, registry)

@@ -14,14 +14,16 @@ from ..claims.readings import literal_plant_reading
 from ..claims.registry import entry
 from .chain import arm_geometry, nominal, published_controllers, weights
 from . import paper
+from ..settings import settings
 
 COLUMNS = ["index", "controller", "loop", "stable", "max_real_pole", "peak_WpS", "peak_torque"]
 
 
 def compute_chunk(config, parameters, coefficients, ours, chunk, registry=None):
     """One chunk of the Monte Carlo (rows of :data:`COLUMNS`), at the literal plant reading."""
-    mc = config["montecarlo"]
-    pr = literal_plant_reading(config["readings"])
+    config = settings(config)
+    mc = config.montecarlo
+    pr = literal_plant_reading(config.readings)
     G0 = nominal(parameters, pr)
     J, phi = arm_geometry(pr, coefficients, registry)
     Wm, Wp, Wu = weights(config, registry)
@@ -33,7 +35,7 @@ def compute_chunk(config, parameters, coefficients, ours, chunk, registry=None):
     omega = refined_grid(mc["w_min"], mc["w_max"], mc["n_points"])
     rows = []
     for k, G in draw_plants(G0, paper.uncertainty_box(config, registry), mc["n"], mc["seed"], chunk, mc["chunks"]):
-        for loop in config["readings"]["loop"]:
+        for loop in config.readings.loop:
             Gl = loop_plant(loop, G, J, phi)
             for name, K in Ks.items():
                 if K.ninputs != 2 or K.noutputs != 2:

@@ -12,6 +12,7 @@ from ..robust import mussv, stability_class
 from ..robust.lti import refined_grid
 from ..tables import quantities_frame, quantity_row
 from .chain import arm_geometry, nominal, published_controllers, weights
+from ..settings import settings
 
 DELTA_BLK = {"full": [[2, 2]], "diagonal": [[1, 1], [1, 1]]}
 
@@ -31,8 +32,11 @@ def _sig(A):
     return np.linalg.svd(A, compute_uv=False)[:, 0]
 
 
-def controller_peaks(name, K, Gl, Wm, Wp, Wu, config, r, rd):
-    """NP, RS and RP peaks of any controller (rows of the ``controllers`` table)."""
+def controller_peaks(name, K, Gl, Wm, Wp, Wu, config, r):
+    """NP, RS and RP peaks of any controller (rows of the ``controllers`` table), under the first
+    N_12 and Delta readings of ``config.readings``."""
+    config = settings(config)
+    rd = config.readings
     pcl = closed_loop_poles(Gl, K)
     ns = stability_class(pcl)
     row = {**axis_values(r), "controller": name, "closed_loop": ns, "max_real_pole": float(pcl.real.max())}
@@ -51,15 +55,16 @@ def controller_peaks(name, K, Gl, Wm, Wp, Wu, config, r, rd):
 def compute(config, parameters, coefficients, registry=None, ours=None):
     """Tables of the mu stage: ``quantities``, ``curves`` (literal reading), ``limit`` and
     ``controllers`` (NP, RS, RP of Eq. 40, Eq. 44 and ``ours``, first n12 and Delta readings)."""
+    config = settings(config)
     Wm, Wp, Wu = weights(config, registry)
     Kh = published_controllers(registry)["eq44"]
-    rd = config["readings"]
+    rd = config.readings
     rows, curves, per_controller = [], [], []
     others = {"eq40": published_controllers(registry)["eq40"], "eq44": Kh}
     if ours is not None:
         others["ours"] = ours
     # controller-independent limit of the printed weights
-    g = config["mu_grid"]
+    g = config.mu_grid
     wl = refined_grid(g["w_min"], g["w_max"], g["limit_points"])
     lim = weight_limit(Wm, Wp, wl)
     bands = _bands(wl, lim > 1)
@@ -76,7 +81,7 @@ def compute(config, parameters, coefficients, registry=None, ours=None):
             r = {**pr, "loop": loop}
             Gl = loop_plant(loop, G, J, phi)
             for cname, Kc in others.items():
-                per_controller.append(controller_peaks(cname, Kc, Gl, Wm, Wp, Wu, config, r, rd))
+                per_controller.append(controller_peaks(cname, Kc, Gl, Wm, Wp, Wu, config, r))
             pcl = closed_loop_poles(Gl, Kh)
             ns = stability_class(pcl)
             if ns != "stable":

@@ -3,14 +3,16 @@
 from ..model.beam import BeamSection
 from ..model.plant import PlantParameters
 from ..claims.registry import entry, parse_number, printed_plant_parameters
+from ..settings import settings
 
 
 def section(config, registry=None):
     """Beam section of Sec. 4 with the configured steel density."""
+    config = settings(config)
     length, width, thickness = entry("beam.section", registry).si_value()
     return BeamSection(length=length, width=width, thickness=thickness,
                        E=entry("beam.E", registry).si_value(),
-                       density=config["model"]["steel_density"])
+                       density=config.model.steel_density)
 
 
 def printed_beam(registry=None):
@@ -20,13 +22,15 @@ def printed_beam(registry=None):
 
 def payload_mass(config, registry=None):
     """m_p: the config override, or the printed 0.25 kg."""
-    m = config["model"]["payload_mass"]
+    config = settings(config)
+    m = config.model.payload_mass
     return float(m) if m is not None else entry("beam.m_p", registry).si_value()
 
 
 def uncertainty_box(config, registry=None):
     """Relative half-width of Eq. 37: the config override, or the printed 25 %."""
-    b = config["model"]["uncertainty_box"]
+    config = settings(config)
+    b = config.model.uncertainty_box
     return float(b) if b is not None else entry("eq37.box", registry).si_value()
 
 
@@ -62,8 +66,9 @@ def spec(config, registry=None):
         value: the printed value times 1 + the entry's tolerance) [s], and
         ``ss_error_fraction`` (|e_ss| allowed, as a fraction of theta_d).
     """
+    config = settings(config)
     rise = entry("spec.rise_time", registry)
     return {"overshoot": parse_number(entry("spec.overshoot", registry).published),
             "rise_time_printed": parse_number(rise.published),
             "rise_time": parse_number(rise.published) * (1 + rise.tolerance),
-            "ss_error_fraction": float(config["time_response"]["ss_error_fraction"])}
+            "ss_error_fraction": float(config.time_response.ss_error_fraction)}

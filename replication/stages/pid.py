@@ -14,6 +14,7 @@ from ..tables import quantities_frame, quantity_row
 from ..analysis.timeresp import responses, simulate, time_grid
 from .chain import arm_geometry, nominal, published_controllers
 from . import paper
+from ..settings import settings
 
 
 CURVE_COLUMNS = ["t", "theta_pid", "tip_pid", "tau_pid", "theta_robust", "tip_robust", "tau_robust"]
@@ -27,13 +28,14 @@ def torque_budget(J_tot, theta_d, rise_time):
 
 def compute(config, parameters, coefficients, registry=None):
     """Tables of the pid stage: ``quantities``, ``gains`` and ``curves`` (literal plant reading)."""
+    config = settings(config)
     Kh = published_controllers(registry)["eq44"]
     theta_d = np.deg2rad(float(entry("fig11.step_input", registry).published))
-    tr, pc = config["time_response"], config["pid"]
+    tr, pc = config.time_response, config.pid
     horizon = tr["horizon"]
     t = time_grid(horizon, tr["n_steps"])
     sp = paper.spec(config, registry)
-    rd = config["readings"]
+    rd = config.readings
     rows, gains, curves = [], [], []
     for pr in downstream_plant_readings(rd):
         G = nominal(parameters, pr)

@@ -9,6 +9,7 @@ from ..robust.lti import on_imaginary_axis, stability_class
 from ..claims.readings import MODAL_AXES, PLANT_AXES, axis_values, plant_readings
 from ..tables import quantities_frame, quantity_row, select
 from . import paper
+from ..settings import settings
 
 #: Frequencies [rad/s] at which Eq. 41 is compared with Eq. 18 and the state space.
 CHECK_FREQUENCIES = np.array([0.1, 1.0, 5.0, 20.0, 60.0, 200.0, 1000.0])
@@ -50,9 +51,10 @@ def compute(config, coefficients, registry=None):
         ``quantities``; ``parameters`` (nominal and corner plants per reading);
         ``poles`` (poles of every nominal plant).
     """
+    config = settings(config)
     box = paper.uncertainty_box(config, registry)
     rows, params, pole_rows = [], [], []
-    for r in plant_readings(config["readings"]):
+    for r in plant_readings(config.readings):
         G = nominal_plant(r, coefficients, registry)
         p = poles(G)
         cls = stability_class(p)

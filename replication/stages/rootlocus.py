@@ -9,6 +9,7 @@ from ..claims.readings import axis_values, downstream_plant_readings, is_literal
 from ..analysis.rootlocus import root_locus
 from ..tables import quantities_frame, quantity_row
 from .chain import nominal, published_controllers
+from ..settings import settings
 
 PAIRS = ((1, 1), (2, 2), (2, 1), (1, 2))
 
@@ -33,12 +34,13 @@ def _match(a, b):
 
 def compute(config, parameters, registry=None):
     """Tables of the rootlocus stage: ``quantities``, ``unit_gain`` and ``loci`` (literal reading)."""
-    rc = config["rootlocus"]
+    config = settings(config)
+    rc = config.rootlocus
     gains = np.logspace(np.log10(rc["k_min"]), np.log10(rc["k_max"]), rc["n_gains"])
     similar_rtol = rc["similar_rtol"]
     Ks = published_controllers(registry)
     rows, unit, loci_rows = [], [], []
-    for pr in downstream_plant_readings(config["readings"]):
+    for pr in downstream_plant_readings(config.readings):
         G = nominal(parameters, pr)
         for cname, K in Ks.items():
             loci = _loci(K, G, gains)
@@ -61,7 +63,7 @@ def compute(config, parameters, registry=None):
                                 f"unit-gain poles within {dist:.2g} (relative; similar if <= {similar_rtol:g})"
                                 for _, o, d, dist, same in sim)
                 rows.append(quantity_row("eq40_offdiagonal_loci_similar", ok, pr, evidence=ev2))
-            is_base = is_literal(pr, config["readings"])
+            is_base = is_literal(pr, config.readings)
             if is_base:
                 for ij, rl in loci.items():
                     for g, ps in zip(rl.gains, rl.poles):

@@ -11,6 +11,7 @@ from ..robust.lti import stability_class
 from ..claims.readings import axis_values, downstream_plant_readings
 from ..tables import quantities_frame, quantity_row
 from .chain import arm_geometry, nominal, perturbed, published_controllers
+from ..settings import settings
 
 
 def _ev(p):
@@ -25,16 +26,17 @@ def _ev(p):
 
 def compute(config, parameters, coefficients, registry=None):
     """Tables of the stability stage: ``quantities`` and ``poles``."""
+    config = settings(config)
     Ks = published_controllers(registry)
     Kh = Ks["eq44"]
     rows, pole_rows = [], []
     pk = np.linalg.eigvals(control.ss(Kh).A)
     rows.append(quantity_row("K_hat_stability", stability_class(pk), evidence=_ev(pk)))
-    for pr in downstream_plant_readings(config["readings"]):
+    for pr in downstream_plant_readings(config.readings):
         G = nominal(parameters, pr)
         Gp = perturbed(G, registry)
         J, phi = arm_geometry(pr, coefficients, registry)
-        for loop in config["readings"]["loop"]:
+        for loop in config.readings.loop:
             r = {**pr, "loop": loop}
             Gl, Gpl = loop_plant(loop, G, J, phi), loop_plant(loop, Gp, J, phi)
             for cname, K in Ks.items():

@@ -22,6 +22,7 @@ from ..tables import quantities_frame, quantity_row, state_space_table
 from ..model.uncertainty import frequency_grid
 from . import paper
 from .chain import nominal, published_controllers, weights
+from ..settings import settings
 
 REDUCED_ORDERS = (2, 3)
 
@@ -51,8 +52,9 @@ def relative_hinf_error(K, Kr):
 
 def compute(config, parameters, registry=None):
     """Tables of the synthesis stage: ``quantities``, ``history``, ``hsv`` and ``bode``."""
-    rd = config["readings"]
-    sy = config["synthesis"]
+    config = settings(config)
+    rd = config.readings
+    sy = config.synthesis
     Wm_printed, Wp, _ = weights(config, registry)
     K40 = published_controllers(registry)["eq40"]
     box = paper.uncertainty_box(config, registry)

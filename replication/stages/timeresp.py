@@ -18,6 +18,7 @@ from ..tables import quantities_frame, quantity_row
 from ..analysis.timeresp import decays, responses, step_metrics, time_grid
 from . import paper
 from .chain import arm_geometry, nominal, perturbed, published_controllers
+from ..settings import settings
 
 QUANTITIES = ("overshoot_nominal", "rise_time_nominal", "ss_error_nominal", "settling_time_nominal",
               "peak_torque_nominal", "spec_met_nominal", "spec_met_perturbed", "tip_vibration_suppressed",
@@ -32,11 +33,12 @@ def higher_modes(config, K, theta_d, t, registry=None):
     (value, evidence)
         True/False, or :data:`UNDEFINED` when either closed loop is unstable.
     """
+    config = settings(config)
     from ..model.beam import beam_data
     from ..model.modal import modal_model
     from ..model.plant import physical_plant
     from ..claims.readings import MODAL_AXES
-    rd = config["readings"]
+    rd = config.readings
     lit = {a: rd[a][0] for a in MODAL_AXES}
     b = beam_data(paper.section(config, registry), paper.printed_beam(registry), paper.payload_mass(config, registry),
                   paper.motor_ratio(registry), lit["beam_data"])
@@ -53,7 +55,7 @@ def higher_modes(config, K, theta_d, t, registry=None):
                            f"{'stable' if s3 else 'unstable'}: the comparison needs both stable")
     d_th = np.max(np.abs(th3 - th2)) / np.max(np.abs(th2))
     d_tip = np.max(np.abs(tip3 - tip2)) / max(np.max(np.abs(tip2)), 1e-300)
-    tol = config["time_response"]["higher_mode_tol"]
+    tol = config.time_response.higher_mode_tol
     return bool(max(d_th, d_tip) <= tol), (
         f"adding mode 3 changes theta by {100 * d_th:.2g} % and y(l) by {100 * d_tip:.2g} % of their peaks "
         f"(negligible if <= {100 * tol:g} %)")
@@ -66,12 +68,13 @@ def spec_met(m, theta_d, sp):
 
 def compute(config, parameters, coefficients, registry=None):
     """Tables of the timeresp stage: ``quantities`` and ``curves`` (literal plant reading, physical loop)."""
+    config = settings(config)
     Ks = published_controllers(registry)
     theta_d = np.deg2rad(float(entry("fig11.step_input", registry).published))
-    tr = config["time_response"]
+    tr = config.time_response
     t = time_grid(tr["horizon"], tr["n_steps"])
     sp = paper.spec(config, registry)
-    rd = config["readings"]
+    rd = config.readings
     rows, curves = [], []
     hm = None
     for pr in downstream_plant_readings(rd):

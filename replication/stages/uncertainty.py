@@ -12,6 +12,7 @@ from ..model.uncertainty import (binned_max, cover_check, distinct_curves, frequ
 from ..model.weights import magnitude, multiplicative_weight
 from . import paper
 from .plants import plants_from_table
+from ..settings import settings
 
 
 
@@ -37,11 +38,12 @@ def compute(config, parameters, registry=None):
         ``violations`` (bands where l_1 > |W_m|); ``figure`` (every corner's
         elementwise relative error under the literal plant reading, for Fig. 6).
     """
-    g = config["grid"]
+    config = settings(config)
+    g = config.grid
     Wm = W_m(registry)
     rows, env, viol = [], [], []
     cache = {}
-    for r in uncertainty_readings(config["readings"]):
+    for r in uncertainty_readings(config.readings):
         pkey = tuple(axis_values(r)[a] for a in PLANT_AXES)
         if pkey not in cache:
             nominal, corners = plants_from_table(parameters, {a: r[a] for a in PLANT_AXES})
@@ -67,7 +69,7 @@ def compute(config, parameters, registry=None):
         w_env, l1_env = binned_max(omega, check.l1, g["envelope_bins"])
         env.append(pd.DataFrame({**axis_values(r), "omega": w_env, "l1": l1_env,
                                  "W_m": magnitude(Wm, w_env)}))
-    rows.append(quantity_row("W_u_gain", config["weights"]["W_u"],
+    rows.append(quantity_row("W_u_gain", config.weights.W_u,
                              evidence="config weights.W_u (the paper gives none)"))
     return {"quantities": quantities_frame(rows),
             "envelope": pd.concat(env, ignore_index=True),
@@ -81,8 +83,9 @@ def figure_curves(config, parameters, registry=None):
     Uses the literal plant reading (first configured options), on a
     log grid of ``grid.figure_points`` points (refined by ``grid.figure_dense``); one column per plant and entry.
     """
-    nominal, corners = plants_from_table(parameters, literal_plant_reading(config["readings"]))
-    g = config["grid"]
+    config = settings(config)
+    nominal, corners = plants_from_table(parameters, literal_plant_reading(config.readings))
+    g = config.grid
     omega = frequency_grid([nominal] + corners, g["w_min"], g["w_max"], g["figure_points"], g["figure_dense"])
     errors = relative_errors(nominal, corners, omega, "elementwise")
     data = {"omega": omega, "W_m": magnitude(W_m(registry), omega)}

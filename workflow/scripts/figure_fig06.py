@@ -1,11 +1,11 @@
 """Thin adapter: rule `figure_fig06`."""
-from replication.config import validate_config
+from replication.settings import stage_settings
 from replication.report.figures import envelope_figure, relative_error_figure, save_figure
 from replication.claims.readings import UNCERTAINTY_AXES, axis_values, baseline
 from replication.claims.registry import figure
 from replication.tables import read_table
 
-cfg = validate_config({"readings": dict(snakemake.params.readings)})  # noqa: F821
+cfg = stage_settings(snakemake.params)  # noqa: F821
 out = snakemake.output  # noqa: F821
 curves = read_table(snakemake.input.figure)  # noqa: F821
 base = baseline(cfg["readings"])

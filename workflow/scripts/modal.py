@@ -1,10 +1,10 @@
 """Thin adapter: rule `modal`."""
-from replication.config import validate_config
+from replication.settings import stage_settings
 from replication.stages import modal
 from replication.tables import write_table
 
 p = snakemake.params  # noqa: F821
-cfg = validate_config({"readings": dict(p.readings), "model": dict(p.model)})
+cfg = stage_settings(p)
 tables = modal.compute(cfg)
 for name in ("quantities", "coefficients", "beam"):
     write_table(tables[name], snakemake.output[name])  # noqa: F821

@@ -1,11 +1,10 @@
 """Thin adapter: rule `montecarlo_chunk`."""
-from replication.config import validate_config
+from replication.settings import stage_settings
 from replication.stages import montecarlo
 from replication.tables import read_table, state_space_from_table, write_table
 
 p, inp = snakemake.params, snakemake.input  # noqa: F821
-cfg = validate_config({"readings": dict(p.readings), "model": dict(p.model), "weights": dict(p.weights),
-                       "montecarlo": dict(p.montecarlo)})
+cfg = stage_settings(p)
 ctrl = read_table(inp.controller, dtype={"value": str})
 ours = state_space_from_table(ctrl) if len(ctrl) else None
 df = montecarlo.compute_chunk(cfg, read_table(inp.parameters), read_table(inp.coefficients), ours,

@@ -1,11 +1,11 @@
 """Thin adapter: rule `pid`."""
-from replication.config import validate_config
+from replication.settings import stage_settings
 from replication.stages import pid
 from replication.tables import read_table, write_tables
 
 inp = snakemake.input  # noqa: F821
 p = snakemake.params  # noqa: F821
-cfg = validate_config({"readings": dict(p.readings), "time_response": dict(p.time_response), "pid": dict(p.pid)})
+cfg = stage_settings(p)
 tables = pid.compute(cfg, read_table(inp.parameters), read_table(inp.coefficients))
 write_tables(tables, snakemake.output)  # noqa: F821
 open(snakemake.log[0], "w").write(f"pid: {len(tables['quantities'])} quantities\n")  # noqa: F821

@@ -1,11 +1,11 @@
 """Thin adapter: rule `plants`."""
-from replication.config import validate_config
+from replication.settings import stage_settings
 from replication.claims.readings import MODAL_AXES
 from replication.stages import plants
 from replication.tables import read_table, write_table
 
 p = snakemake.params  # noqa: F821
-cfg = validate_config({"readings": dict(p.readings), "model": dict(p.model)})
+cfg = stage_settings(p)
 coefficients = read_table(snakemake.input.coefficients, dtype={a: str for a in MODAL_AXES})  # noqa: F821
 tables = plants.compute(cfg, coefficients)
 for name in ("quantities", "parameters", "poles"):

@@ -1,10 +1,10 @@
 """Thin adapter: rule `rootlocus`."""
-from replication.config import validate_config
+from replication.settings import stage_settings
 from replication.stages import rootlocus
 from replication.tables import read_table, write_tables
 
 p = snakemake.params  # noqa: F821
-cfg = validate_config({"readings": dict(p.readings), "rootlocus": dict(p.rootlocus)})
+cfg = stage_settings(p)
 tables = rootlocus.compute(cfg, read_table(snakemake.input.parameters))  # noqa: F821
 write_tables(tables, snakemake.output)  # noqa: F821
 open(snakemake.log[0], "w").write(f"rootlocus: {len(tables['quantities'])} quantities\n")  # noqa: F821

@@ -1,10 +1,10 @@
 """Thin adapter: rule `stability`."""
-from replication.config import validate_config
+from replication.settings import stage_settings
 from replication.stages import stability
 from replication.tables import read_table, write_tables
 
 inp = snakemake.input  # noqa: F821
-cfg = validate_config({"readings": dict(snakemake.params.readings)})  # noqa: F821
+cfg = stage_settings(snakemake.params)  # noqa: F821
 tables = stability.compute(cfg, read_table(inp.parameters), read_table(inp.coefficients))
 write_tables(tables, snakemake.output)  # noqa: F821
 open(snakemake.log[0], "w").write(f"stability: {len(tables['quantities'])} quantities\n")  # noqa: F821

@@ -1,10 +1,10 @@
 """Thin adapter: rule `timeresp`."""
-from replication.config import validate_config
+from replication.settings import stage_settings
 from replication.stages import timeresp
 from replication.tables import read_table, write_tables
 
 p, inp = snakemake.params, snakemake.input  # noqa: F821
-cfg = validate_config({"readings": dict(p.readings), "model": dict(p.model), "time_response": dict(p.time_response)})
+cfg = stage_settings(p)
 tables = timeresp.compute(cfg, read_table(inp.parameters), read_table(inp.coefficients))
 write_tables(tables, snakemake.output)  # noqa: F821
 open(snakemake.log[0], "w").write(f"timeresp: {len(tables['quantities'])} quantities\n")  # noqa: F821

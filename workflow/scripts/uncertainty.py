@@ -1,12 +1,11 @@
 """Thin adapter: rule `uncertainty`."""
-from replication.config import validate_config
+from replication.settings import stage_settings
 from replication.claims.readings import PLANT_AXES
 from replication.stages import uncertainty
 from replication.tables import read_table, write_table
 
 p = snakemake.params  # noqa: F821
-cfg = validate_config({"readings": dict(p.readings), "model": dict(p.model), "grid": dict(p.grid),
-                       "weights": dict(p.weights)})
+cfg = stage_settings(p)
 parameters = read_table(snakemake.input.parameters, dtype={a: str for a in PLANT_AXES})  # noqa: F821
 tables = uncertainty.compute(cfg, parameters)
 for name in ("quantities", "envelope", "violations", "figure"):
