@@ -36,27 +36,29 @@ def test_crash_mid_write_leaves_no_partial_table(tmp_path, monkeypatch):
     assert read_table(target)["a"].tolist() == [1, 2]        # ... and still matches its manifest
 
 
+def _start_then_wait_for_plants(cmd, cwd, **popen):
+    """Start a run in its own session and wait until the plants stage has written its table."""
+    proc = subprocess.Popen(cmd, cwd=cwd, start_new_session=True, **popen)
+    deadline = time.time() + 120
+    while time.time() < deadline and not (cwd / "results" / "plants" / "quantities.csv").exists():
+        time.sleep(0.2)
+    return proc
+
+
 @pytest.mark.slow
 def test_interrupted_run_resumes_to_the_same_results(tmp_path, fast_run):
     """SIGINT part-way through a run, then run again: the claims equal an uninterrupted run's."""
     ref_dir, cfg, _, _, ref = fast_run
     assert ref.returncode == 0
     cmd = [sys.executable, "-m", "replication.cli", "--configfile", str(cfg), "--cores", "2"]
-    proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                            start_new_session=True)
-    deadline = time.time() + 120
-    while time.time() < deadline and not (tmp_path / "results" / "plants" / "quantities.csv").exists():
-        time.sleep(0.2)
+    proc = _start_then_wait_for_plants(cmd, tmp_path, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     import os
     os.killpg(proc.pid, signal.SIGINT)                       # like Ctrl-C in a terminal
     proc.wait(timeout=120)
     assert not (tmp_path / "report" / "index.html").exists()  # it really was interrupted
     resumed = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=1200)
     assert resumed.returncode == 0, resumed.stdout[-2000:] + resumed.stderr[-2000:]
-    keep = ["id", "reading", "status", "replicated"]
-    a = pd.read_csv(ref_dir / "results" / "claims.csv", keep_default_na=False)[keep]
-    b = pd.read_csv(tmp_path / "results" / "claims.csv", keep_default_na=False)[keep]
-    pd.testing.assert_frame_equal(a.reset_index(drop=True), b.reset_index(drop=True))
+    pd.testing.assert_frame_equal(_claims(tmp_path), _claims(ref_dir))
 
 
 @pytest.mark.slow
@@ -67,11 +69,7 @@ def test_killed_run_leaves_a_stale_lock_that_replicate_names_then_resumes(tmp_pa
     ref_dir, cfg, _, _, ref = fast_run
     assert ref.returncode == 0
     cmd = [sys.executable, "-m", "replication.cli", "--configfile", str(cfg), "--cores", "2"]
-    proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
-    deadline = time.time() + 120
-    while time.time() < deadline and not (tmp_path / "results" / "plants" / "quantities.csv").exists():
-        time.sleep(0.2)
+    proc = _start_then_wait_for_plants(cmd, tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     import psutil
     victims = [proc.pid] + [c.pid for c in psutil.Process(proc.pid).children(recursive=True)]
     for pid in victims:
@@ -90,10 +88,7 @@ def test_killed_run_leaves_a_stale_lock_that_replicate_names_then_resumes(tmp_pa
     assert unlock.returncode == 0, unlock.stderr[-2000:]
     resumed = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=1200)
     assert resumed.returncode == 0, resumed.stdout[-2000:] + resumed.stderr[-2000:]
-    keep = ["id", "reading", "status", "replicated"]
-    a = pd.read_csv(ref_dir / "results" / "claims.csv", keep_default_na=False)[keep]
-    b = pd.read_csv(tmp_path / "results" / "claims.csv", keep_default_na=False)[keep]
-    pd.testing.assert_frame_equal(a.reset_index(drop=True), b.reset_index(drop=True))
+    pd.testing.assert_frame_equal(_claims(tmp_path), _claims(ref_dir))
 
 
 def test_registry_errors_are_found_before_anything_runs(tmp_path):

@@ -112,16 +112,22 @@ def _fail(entry_id, line, message):
     raise RegistryError(f"registry entry {entry_id!r} (line {line}): {message}")
 
 
-def _validate(raw, line):
-    eid = raw.get("id", "<no id>") if isinstance(raw, dict) else "<not a mapping>"
+def _check_fields(raw, line, name_field, required, optional, fail):
+    """The item's name; a non-mapping, an unknown or a missing field calls ``fail``."""
+    name = raw.get(name_field, f"<no {name_field}>") if isinstance(raw, dict) else "<not a mapping>"
     if not isinstance(raw, dict):
-        _fail(eid, line, f"expected a mapping of fields, got {type(raw).__name__}")
-    unknown = set(raw) - set(REQUIRED) - set(OPTIONAL)
+        fail(name, line, f"expected a mapping of fields, got {type(raw).__name__}")
+    unknown = set(raw) - set(required) - set(optional)
     if unknown:
-        _fail(eid, line, f"unknown field(s) {sorted(unknown)}; allowed: {', '.join(REQUIRED + OPTIONAL)}")
-    for key in REQUIRED:
-        if key not in raw:
-            _fail(eid, line, f"missing field {key!r}")
+        fail(name, line, f"unknown field(s) {sorted(unknown)}; allowed: {', '.join(required + optional)}")
+    for k in required:
+        if k not in raw:
+            fail(name, line, f"missing field {k!r}")
+    return name
+
+
+def _validate(raw, line):
+    eid = _check_fields(raw, line, "id", REQUIRED, OPTIONAL, _fail)
     if not isinstance(eid, str) or not _ID.match(eid):
         _fail(eid, line, "id: expected dotted words of letters, digits and _ like 'eq31.beta1'")
     if not _LOCATION.match(str(raw["location"])):
@@ -193,23 +199,34 @@ def parse_registry(text, source="<registry>"):
     RegistryError
         On malformed YAML, a malformed entry (with its id and line) or a duplicate id.
     """
-    try:
-        node = yaml.compose(text)
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise RegistryError(f"{source}: not valid YAML: {exc}".replace("\n", " ")) from None
+    node, data = _yaml_with_lines(text, source)
     if not isinstance(data, dict) or not isinstance(data.get("entries"), list):
         raise RegistryError(f"{source}: expected a mapping with an 'entries' list")
-    seq = next(v for k, v in node.value if k.value == "entries")
-    entries, seen = [], {}
-    for raw, item_node in zip(data["entries"], seq.value):
+    return _validated_items(node, data, "entries", _validate, lambda e: e.id,
+                            lambda key, line, first: _fail(key, line, f"duplicate id (first at line {first})"))
+
+
+def _yaml_with_lines(text, source):
+    """The YAML node tree (for line numbers) and the data of ``text``."""
+    try:
+        return yaml.compose(text), yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise RegistryError(f"{source}: not valid YAML: {exc}".replace("\n", " ")) from None
+
+
+def _validated_items(node, data, section, validate, key_of, duplicate):
+    """Validate each item of list ``section`` with its line; a repeated key calls ``duplicate``."""
+    seq = next(v for k, v in node.value if k.value == section)
+    out, seen = [], {}
+    for raw, item_node in zip(data[section], seq.value):
         line = item_node.start_mark.line + 1
-        entry = _validate(raw, line)
-        if entry.id in seen:
-            _fail(entry.id, line, f"duplicate id (first at line {seen[entry.id]})")
-        seen[entry.id] = line
-        entries.append(entry)
-    return tuple(entries)
+        item = validate(raw, line)
+        key = key_of(item)
+        if key in seen:
+            duplicate(key, line, seen[key])
+        seen[key] = line
+        out.append(item)
+    return tuple(out)
 
 
 FIGURE_REQUIRED = ("key", "location", "caption")
@@ -247,16 +264,7 @@ def _figure_fail(key, line, message):
 
 
 def _validate_figure(raw, line):
-    key = raw.get("key", "<no key>") if isinstance(raw, dict) else "<not a mapping>"
-    if not isinstance(raw, dict):
-        _figure_fail(key, line, f"expected a mapping of fields, got {type(raw).__name__}")
-    unknown = set(raw) - set(FIGURE_REQUIRED) - set(FIGURE_OPTIONAL)
-    if unknown:
-        _figure_fail(key, line, f"unknown field(s) {sorted(unknown)}; allowed: "
-                                f"{', '.join(FIGURE_REQUIRED + FIGURE_OPTIONAL)}")
-    for k in FIGURE_REQUIRED:
-        if k not in raw:
-            _figure_fail(key, line, f"missing field {k!r}")
+    key = _check_fields(raw, line, "key", FIGURE_REQUIRED, FIGURE_OPTIONAL, _figure_fail)
     if not isinstance(key, str) or not _FIGURE_KEY.match(key):
         _figure_fail(key, line, "key: expected a figure file stem like 'fig06' or 'fig06_envelope'")
     if not _LOCATION.match(str(raw["location"])):
@@ -282,36 +290,18 @@ def parse_figures(text, source="<registry>"):
     RegistryError
         On a malformed item (with its key and line) or a duplicate key.
     """
-    try:
-        node = yaml.compose(text)
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise RegistryError(f"{source}: not valid YAML: {exc}".replace("\n", " ")) from None
+    node, data = _yaml_with_lines(text, source)
     if not isinstance(data, dict) or data.get("figures") is None:
         return ()
     if not isinstance(data["figures"], list):
         raise RegistryError(f"{source}: 'figures': expected a list, got {type(data['figures']).__name__}")
-    seq = next(v for k, v in node.value if k.value == "figures")
-    out, seen = [], {}
-    for raw, item_node in zip(data["figures"], seq.value):
-        line = item_node.start_mark.line + 1
-        fig = _validate_figure(raw, line)
-        if fig.key in seen:
-            _figure_fail(fig.key, line, f"duplicate key (first at line {seen[fig.key]})")
-        seen[fig.key] = line
-        out.append(fig)
-    return tuple(out)
+    return _validated_items(node, data, "figures", _validate_figure, lambda f: f.key,
+                            lambda key, line, first: _figure_fail(key, line, f"duplicate key (first at line {first})"))
 
 
 def load_figures(path=None):
     """The ``figures`` section of the registry file (default: the package's ``registry.yaml``)."""
-    path = (Path(path) if path else REGISTRY_PATH).resolve()
-    return _parse_figures_cached(path.read_text(encoding="utf-8"), str(path))
-
-
-@lru_cache(maxsize=16)
-def _parse_figures_cached(text, source):
-    return parse_figures(text, source=source)
+    return _load(path, parse_figures)
 
 
 def figure(key, figures=None):
@@ -334,13 +324,18 @@ def load_registry(path=None):
     The file is read on every call; parsing is cached on its content, so an edited
     file is never served stale.
     """
+    return _load(path, parse_registry)
+
+
+def _load(path, parser):
+    """Read the file on every call; parse through a cache keyed on its content."""
     path = (Path(path) if path else REGISTRY_PATH).resolve()
-    return _parse_cached(path.read_text(encoding="utf-8"), str(path))
+    return _parse_cached(path.read_text(encoding="utf-8"), str(path), parser)
 
 
-@lru_cache(maxsize=16)
-def _parse_cached(text, source):
-    return parse_registry(text, source=source)
+@lru_cache(maxsize=32)
+def _parse_cached(text, source, parser):
+    return parser(text, source=source)
 
 
 def entry(entry_id, registry=None):
