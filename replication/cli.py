@@ -8,9 +8,11 @@
         Snakemake option goes after ``--`` (``replicate -- --forcerun mu``).
     replicate diff [A] [B] [--baseline | --update-baseline] [--fail-on any|worse]
                    [--rtol R] [--format text|md|json] [--changed] [--configfile FILE]
-        Compare claims: A defaults to the paper, B to ./results. A and B may be a
-        results directory, a claims.csv, a JSON baseline or a git revision (built in
-        a temporary worktree of this repository, with --configfile if given).
+        Compare claims of A with those of B (default ./results). A side is a results
+        directory, a claims.csv, a JSON baseline or a git revision (built in a
+        temporary worktree of this repository, with --configfile if given); A may
+        also be `paper` (the default when no side is given), which lists B beside the
+        published values and never fails.
         --baseline compares ./results with tests/baseline/claims.json (a regression
         net, not a truth); --update-baseline rewrites it.
         Exit 0 when nothing moved, 1 when a status changed or a replicated value
@@ -139,10 +141,11 @@ def _build_revision(spec, repo, configfile):
         raise FileNotFoundError(f"diff: {spec!r} is neither a path nor a git revision of {repo}")
     sha = rev.stdout.strip()
     tmp = tempfile.mkdtemp(prefix="replicate-rev-")
-    log = Path(tempfile.gettempdir()) / f"replicate-rev-{sha[:12]}.log"
+    log = Path(tempfile.gettempdir()) / f"replicate-rev-{sha[:12]}-{os.getpid()}.log"
     added = subprocess.run(["git", "-C", str(repo), "worktree", "add", "--detach", tmp, sha],
                            capture_output=True, text=True)
     if added.returncode != 0:
+        os.rmdir(tmp)
         raise FileNotFoundError(f"diff: cannot check out {spec!r}: {added.stderr.strip().splitlines()[-1:]}")
     try:
         cmd = [sys.executable, "-m", "replication.cli", "--cores", "all"]
@@ -188,16 +191,20 @@ def diff_main(args, workdir):
         write_baseline(read_claims(current), workdir / BASELINE)
         print(f"wrote {workdir / BASELINE}")
         return 0
+    a_is_paper = False
     if ns.baseline:
-        a, b = read_claims(workdir / BASELINE), read_claims(current)
+        a, b = read_claims(workdir / BASELINE), read_claims(current, require_manifest=True)
     else:
-        sides = (["paper"] + ns.sides) if len(ns.sides) < 2 else ns.sides
-        if len(sides) == 2 and sides[0] == sides[1] == "paper":
-            raise UsageError("replicate diff: both sides are the paper; give a run to compare it with")
+        # no side: the paper beside ./results (a listing); one side: it against ./results (the gate)
+        sides = ns.sides or ["paper"]
+        if len(sides) == 2 and sides[1] == "paper":
+            raise UsageError("replicate diff: the paper can only be side A (B is a run); "
+                             "`replicate diff paper RUN` lists a run beside the published values")
         repo = find_workflow()
+        a_is_paper = sides[0] == "paper"
         a = _side(sides[0], repo, ns.configfile)
-        b = _side(sides[1], repo, ns.configfile) if len(sides) > 1 else read_claims(current)
-    result = diff_claims(a, b, rtol=rtol)
+        b = _side(sides[1], repo, ns.configfile) if len(sides) > 1 else read_claims(current, require_manifest=True)
+    result = diff_claims(a, b, rtol=rtol, a_is_paper=a_is_paper)
     sys.stdout.write(render(result, ns.format, only_changed=ns.changed))
     return result.exit_code(ns.fail_on)
 
@@ -249,19 +256,47 @@ def check_registry(path=None):
                               f"{', '.join(AVAILABLE)}, got {e.stage!r}")
 
 
+def _is_snakemake(cmd):
+    """Whether a command line runs Snakemake itself: ``snakemake ...``, ``python -m snakemake ...``
+    or ``python .../snakemake/__main__.py ...`` (not a job script, an editor or ``tail`` of its log)."""
+    if not cmd:
+        return False
+    if Path(cmd[0]).name == "snakemake":
+        return True
+    if not Path(cmd[0]).name.startswith("python"):
+        return False
+    if any(cmd[i] == "-m" and cmd[i + 1] == "snakemake" for i in range(len(cmd) - 1)):
+        return True
+    return len(cmd) > 1 and Path(cmd[1]).parts[-2:] == ("snakemake", "__main__.py")
+
+
+def _snakemake_directory(cmd, cwd):
+    """The working directory a Snakemake command line works in (``--directory``/``-d``, else its cwd)."""
+    for i, c in enumerate(cmd):
+        if c in ("--directory", "-d") and i + 1 < len(cmd):
+            d = cmd[i + 1]
+        elif c.startswith("--directory="):
+            d = c.split("=", 1)[1]
+        elif c.startswith("-d") and len(c) > 2 and not c.startswith("--"):
+            d = c[2:]
+        else:
+            continue
+        return (Path(cwd) / d).resolve() if cwd else Path(d).resolve()
+    return Path(cwd).resolve() if cwd else None
+
+
 def _snakemake_processes(workdir):
-    """Live Snakemake processes working in ``workdir`` (pid list)."""
+    """Live Snakemake processes on this machine working in ``workdir`` (pid list). Runs on other
+    machines sharing the folder cannot be seen."""
     import psutil
-    target = str(Path(workdir).resolve())
+    target = Path(workdir).resolve()
     pids = []
     for proc in psutil.process_iter(["pid", "cmdline", "cwd"]):
         try:
             cmd = proc.info["cmdline"] or []
-            if proc.info["pid"] == os.getpid() or not any("snakemake" in c for c in cmd[:3]):
+            if proc.info["pid"] == os.getpid() or not _is_snakemake(cmd):
                 continue
-            dirs = [cmd[i + 1] for i, c in enumerate(cmd[:-1]) if c in ("--directory", "-d")]
-            where = dirs[0] if dirs else proc.info["cwd"]
-            if where and str(Path(where).resolve()) == target:
+            if _snakemake_directory(cmd, proc.info["cwd"]) == target:
                 pids.append(proc.info["pid"])
         except (psutil.Error, OSError):
             continue
@@ -279,16 +314,33 @@ def check_lock(workdir):
         raise ConfigError(f"another run is working in {workdir} (Snakemake pid {', '.join(map(str, live))}); "
                           "wait for it to finish or stop it with Ctrl-C")
     raise ConfigError(f"a killed run left a stale lock in {Path(workdir) / '.snakemake' / 'locks'} and no "
-                      "Snakemake process works here; clear it with `replicate -- --unlock`, then rerun")
+                      "Snakemake process on this machine works here; unless a run on another machine uses this "
+                      "folder, clear it with `replicate -- --unlock`, then rerun")
 
 
-def rebuild_damaged(workdir, dry_run=False):
-    """Remove every table under ``results/`` that no longer matches its manifest (truncated,
-    overwritten, written by another tool), so the run rebuilds it and what depends on it; a
-    damaged table is never served."""
+def workflow_tables(base):
+    """Glob patterns of the tables the workflow writes, read from the rules' ``output:`` paths
+    (``results/...csv``; a wildcard such as ``{chunk}`` becomes ``*``)."""
+    import re
+    patterns = set()
+    for smk in sorted((Path(base) / "workflow" / "rules").glob("*.smk")):
+        for path in re.findall(r'"(results/[^"]+\.csv)"', smk.read_text()):
+            patterns.add(re.sub(r"\{[^}]+\}", "*", path))
+    return sorted(patterns)
+
+
+def rebuild_damaged(workdir, base, dry_run=False):
+    """Remove every workflow table under ``results/`` that no longer matches its manifest
+    (truncated, overwritten, its manifest lost), so the run rebuilds it and what depends on it;
+    a damaged table is never served. Files the workflow does not write are left alone."""
+    from fnmatch import fnmatch
+
     from .tables import damaged_tables, remove_table
+    patterns = workflow_tables(base)
     for path, why in damaged_tables(Path(workdir) / "results"):
-        rel = path.relative_to(workdir)
+        rel = path.relative_to(workdir).as_posix()
+        if not any(fnmatch(rel, pat) for pat in patterns):
+            continue
         if dry_run:
             print(f"replicate: {rel}: {why}; a real run rebuilds it", file=sys.stderr)
         else:
@@ -296,19 +348,33 @@ def rebuild_damaged(workdir, dry_run=False):
             print(f"replicate: {rel}: {why}; removed, the run rebuilds it", file=sys.stderr)
 
 
-def run_forwarding_signals(cmd):
-    """Run ``cmd`` in its own process group and forward SIGINT/SIGTERM to it, so that Snakemake
-    shuts down by itself (releasing its lock, marking incomplete jobs) instead of being killed."""
+def _die_with_parent():
+    """In the child: receive SIGTERM when the wrapper dies (Linux), so Snakemake never outlives it."""
+    import ctypes
     import signal
-    proc = subprocess.Popen(cmd, process_group=0)  # Ctrl-C reaches the wrapper only; it forwards once
+    try:
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)   # PR_SET_PDEATHSIG
+    except OSError:
+        pass
+
+
+FORWARDED = ("SIGINT", "SIGTERM", "SIGHUP", "SIGQUIT")
+
+
+def run_forwarding_signals(cmd):
+    """Run ``cmd`` in its own process group and forward SIGINT, SIGTERM, SIGHUP and SIGQUIT to
+    it, so that Snakemake shuts down by itself (releasing its lock, marking incomplete jobs)
+    instead of being killed; if the wrapper itself is killed, Snakemake gets SIGTERM."""
+    import signal
+    proc = subprocess.Popen(cmd, process_group=0, preexec_fn=_die_with_parent)  # Ctrl-C reaches the wrapper only
 
     def forward(signum, frame):
         try:
-            os.killpg(proc.pid, signum)
+            os.killpg(proc.pid, signal.SIGINT if signum == signal.SIGQUIT else signum)
         except ProcessLookupError:
             pass
 
-    previous = {s: signal.signal(s, forward) for s in (signal.SIGINT, signal.SIGTERM)}
+    previous = {getattr(signal, s): signal.signal(getattr(signal, s), forward) for s in FORWARDED}
     try:
         while True:
             try:
@@ -340,14 +406,16 @@ def run_main(args, workdir):
     if "--rerun-incomplete" not in extra and "--ri" not in extra:
         snake.append("--rerun-incomplete")
     check_registry()
+    maintenance = any(a in extra for a in ("--unlock", "--list", "-l", "--list-rules", "--cleanup-metadata"))
+    if not ns.dry_run and not maintenance:
+        check_lock(workdir)
+    if not maintenance:
+        rebuild_damaged(workdir, base, dry_run=ns.dry_run)
     if not (workdir / "Snakefile").is_file():
         # Outside a checkout the workflow of the installed package runs here (Snakemake's
         # --directory): results/, figures/ and report/ are written in this folder.
         print(f"replicate: running the workflow of {base} in {workdir} (results/, figures/, report/ go here)",
               file=sys.stderr)
-    if not ns.dry_run and "--unlock" not in extra:
-        check_lock(workdir)
-    rebuild_damaged(workdir, dry_run=ns.dry_run)
     with tempfile.TemporaryDirectory(prefix="replicate-") as tmp:
         cfg_path = Path(tmp) / "config.yaml"
         cfg_path.write_text(yaml.safe_dump(config, sort_keys=False))

@@ -80,6 +80,10 @@ def _canonical(value, schema):
     props = schema.get("properties")
     if isinstance(value, dict) and props:
         return {k: _canonical(value[k], props[k]) for k in props if k in value}
+    if schema.get("type") == "integer" and isinstance(value, float) and value.is_integer():
+        return int(value)                    # 2.0 and 1e3 are integers (JSON Schema agrees); keep them so
+    if isinstance(value, list) and isinstance(schema.get("items"), dict):
+        return [_canonical(v, schema["items"]) for v in value]
     return value
 
 

@@ -36,14 +36,21 @@ class Node(Mapping):
         return getattr(self, key)
 
     def __iter__(self):
-        return iter(self._names())
+        return iter(self._present())
 
     def __len__(self):
-        return len(self._names())
+        return len(self._present())
+
+    def __contains__(self, key):
+        return key in self._present()
 
     @classmethod
     def _names(cls):
         return [f.name for f in fields(cls)]
+
+    def _present(self):
+        """Names of the fields this object holds (sections not given to a stage left out)."""
+        return [n for n in self._names() if not isinstance(getattr(self, n), Absent)]
 
     def to_dict(self):
         """A plain nested dict (tuples back to lists), e.g. to validate or serialise."""
@@ -62,10 +69,24 @@ class Absent:
         raise ConfigError(f"config section {self._name!r}: not given to this stage (its rule does not pass it); "
                           "add it to the rule's params and the script's sections")
 
-    __getattr__ = __getitem__ = __iter__ = __len__ = __contains__ = _fail
+    __getitem__ = __iter__ = __len__ = __contains__ = _fail
+
+    def __getattr__(self, name):
+        if name.startswith("__"):                      # copy, pickle and friends probe dunders
+            raise AttributeError(name)
+        self._fail()
 
     def __repr__(self):
         return f"Absent({self._name!r})"
+
+    def __reduce__(self):
+        return (Absent, (self._name,))
+
+    def __eq__(self, other):
+        return isinstance(other, Absent) and other._name == self._name
+
+    def __hash__(self):
+        return hash(("Absent", self._name))
 
 
 def _plain(v):
@@ -102,8 +123,10 @@ def _classes():
             else:
                 spec.append((key, _annotation(sub)))
         cls = make_dataclass(name, spec, bases=(Node,), frozen=True, slots=True)
+        cls.__module__ = __name__
         cls.__doc__ = node.get("description", f"Configuration section {name}.")
         cls._nested = nested
+        globals()[name] = cls                          # importable by name: objects pickle
         return cls
 
     return build("Settings", schema)

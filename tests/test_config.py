@@ -127,3 +127,12 @@ def test_every_tuning_constant_has_a_schema_entry_and_both_configs_load():
     for name in ("config.yaml", "fast.yaml"):
         c = load_config(REPO / "config" / name)
         assert c["time_response"]["n_steps"] >= 10 and c["pid"]["derivative_filter"] > 0
+
+
+def test_integral_floats_of_integer_keys_become_integers():
+    """JSON Schema counts 2.0 and 1e3 as integers; they reach the stages as int, never float."""
+    c = load_config(None, {"montecarlo.chunks": 2.0, "mu_grid.n_points": 8e2})
+    assert type(c["montecarlo"]["chunks"]) is int and c["mu_grid"]["n_points"] == 800
+    assert type(c["mu_grid"]["n_points"]) is int
+    with pytest.raises(ConfigError, match="mu_grid.n_points"):
+        load_config(None, {"mu_grid.n_points": 800.5})

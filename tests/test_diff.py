@@ -133,13 +133,36 @@ def test_cli_exit_codes(tmp_path):
     assert json.loads(js.stdout)["worse"] == 1
 
 
+def test_one_side_is_compared_with_the_current_results(tmp_path):
+    """`replicate diff X` is the gate X against ./results (whose claims.csv must match its
+    manifest); `replicate diff` and `replicate diff paper` list ./results beside the paper."""
+    from replication.tables import write_table
+    write_baseline(A, tmp_path / "a.json")
+    B = A.copy()
+    B.loc[1, ["replicated", "status"]] = ["0.5", "reproduced"]
+    write_table(B, tmp_path / "results" / "claims.csv")
+    moved = _diff(tmp_path, "a.json")
+    assert moved.returncode == 1 and "(better)" in moved.stdout
+    write_table(A, tmp_path / "results" / "claims.csv")
+    assert _diff(tmp_path, "a.json").returncode == 0
+    for args in ((), ("paper",)):
+        listing = _diff(tmp_path, *args)
+        assert listing.returncode == 0 and "published -> reproduced" in listing.stdout
+    (tmp_path / "results" / ".claims.csv.manifest.json").unlink()      # ./results must be verifiable
+    bad = _diff(tmp_path, "a.json")
+    assert bad.returncode == 2 and "manifest" in _one_line(bad.stderr)
+
+
 @pytest.mark.parametrize("args, needle", [
     (("a.json", "b.json", "--format", "html"), "--format"),
     (("a.json", "missing.json"), "missing.json"),
     (("a.json", "broken.json"), "broken.json"),
     (("a.json", "no-such-revision-xyz"), "no-such-revision-xyz"),
     (("paper", "paper"), "paper"),
-    (("paper",), "paper"),
+    (("a.json", "paper"), "paper"),
+    (("a.json", "empty.csv"), "no claims"),
+    (("a.json", "dup.json"), "repeats"),
+    (("a.json", "notjson.json"), "notjson.json"),
     (("a.json", "a.json", "a.json"), "at most two"),
     (("a.json", "a.json", "--fail-on", "better"), "--fail-on"),
     (("--baseline", "a.json"), "--baseline"),
@@ -149,6 +172,9 @@ def test_cli_bad_input_exits_2_with_one_line(tmp_path, args, needle):
     write_baseline(A, tmp_path / "a.json")
     write_baseline(A, tmp_path / "b.json")
     (tmp_path / "broken.json").write_text('[{"id": "x.a", ')
+    (tmp_path / "notjson.json").write_text('{"id": "x.a"}')
+    (tmp_path / "empty.csv").write_text(",".join(BASELINE_COLUMNS) + "\n")
+    write_baseline(pd.concat([A, A.assign(status="contradicted", replicated="99")]), tmp_path / "dup.json")
     r = _diff(tmp_path, *args)
     assert r.returncode == 2, (r.stdout, r.stderr)
     assert needle in _one_line(r.stderr) and r.stdout == ""
@@ -156,8 +182,9 @@ def test_cli_bad_input_exits_2_with_one_line(tmp_path, args, needle):
 
 @pytest.mark.slow
 def test_diff_against_a_git_revision_builds_it_in_a_worktree(fast_run):
-    """`replicate diff HEAD` builds HEAD in a temporary worktree (fast configuration) and finds
-    nothing moved against a run of the same code; its build output never reaches stdout."""
+    """`replicate diff HEAD X` builds HEAD in a temporary worktree (fast configuration): against
+    the claims of a run of the same code with one row altered, exactly that row moved (exit 1);
+    the build output never reaches stdout."""
     tmp, cfg, _, _, run = fast_run
     assert run.returncode == 0
     dirty = subprocess.run(["git", "-C", str(REPO), "status", "--porcelain", "--", "replication", "workflow",
@@ -167,10 +194,18 @@ def test_diff_against_a_git_revision_builds_it_in_a_worktree(fast_run):
     if dirty.stdout.strip():
         pytest.skip("uncommitted changes in the workflow or package: HEAD is not the code under test")
     worktrees = subprocess.run(["git", "-C", str(REPO), "worktree", "list"], capture_output=True, text=True).stdout
-    d = _diff(tmp, "HEAD", str(tmp / "results"), "--configfile", str(cfg), "--format", "json")
-    assert d.returncode == 0, d.stdout[-3000:] + d.stderr[-2000:]
+    # a copy of the run's claims with one row moved: the build of HEAD must differ there and only there
+    claims = read_claims(tmp / "results")
+    k = int(claims.index[claims["status"] == "reproduced"][0])
+    moved = claims.copy()
+    moved.loc[k, "status"] = "contradicted"
+    write_baseline(moved, tmp / "moved.json")
+    d = _diff(tmp, "HEAD", str(tmp / "moved.json"), "--configfile", str(cfg), "--format", "json")
+    assert d.returncode == 1, d.stdout[-3000:] + d.stderr[-2000:]
     out = json.loads(d.stdout)                                   # valid JSON: the build log went elsewhere
-    assert out["changed"] == 0 and out["moved"] == 0 and len(out["rows"]) == len(read_claims(tmp / "results"))
+    assert out["changed"] == 1 and out["moved"] == 0 and len(out["rows"]) == len(claims)
+    changed = [r for r in out["rows"] if "(" in r["status"]]
+    assert [(r["id"], r["reading"]) for r in changed] == [(claims.loc[k, "id"], claims.loc[k, "reading"])]
     assert "built HEAD" in d.stderr
     after = subprocess.run(["git", "-C", str(REPO), "worktree", "list"], capture_output=True, text=True).stdout
     assert after == worktrees                                    # the temporary worktree is gone

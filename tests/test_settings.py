@@ -66,3 +66,13 @@ def test_idempotent_and_a_node():
     s = settings({})
     assert isinstance(s, Node) and settings(s) is s
     assert settings(s, sections=("readings",)).readings == s.readings
+
+
+def test_settings_pickle_copy_and_list_only_what_they_hold():
+    import copy
+    import pickle
+    s = stage_settings({"readings": {}, "mu_grid": {"n_points": 60}})
+    assert pickle.loads(pickle.dumps(s)) == s and copy.deepcopy(s) == s
+    assert list(s) == ["readings", "mu_grid"] and "model" not in s and len(s) == 2
+    full = settings({})
+    assert pickle.loads(pickle.dumps(full)) == full

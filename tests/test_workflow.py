@@ -151,25 +151,18 @@ def test_workflow_end_to_end(fast_run):
 
 RULE_SCRIPT = re.compile(r'(?ms)^rule (\w+):.*?^    script:\s*\n\s*"\.\./scripts/(\w+)\.py"')
 
-#: Run each workflow script with a stand-in ``snakemake`` object that stops it at its first
-#: use, after its imports ran; report the files of the package modules it loaded.
-_RUNTIME_IMPORTS = r"""
-import json, runpy, sys
-class Stop(Exception):
-    pass
-class Stand_in:
-    def __getattr__(self, name):
-        raise Stop(name)
+#: The package modules each workflow script imports, found by the standard library's
+#: ``modulefinder`` (it reads bytecode, so imports inside functions count too): an oracle
+#: independent of the workflow's own ``ast`` walk in ``common.smk``.
+_MODULEFINDER = r"""
+import json, modulefinder, sys
+repo = sys.argv[1]
 out = {}
-for script in sys.argv[1:]:
-    for name in [n for n in sys.modules if n == "replication" or n.startswith("replication.")]:
-        del sys.modules[name]
-    try:
-        runpy.run_path(script, init_globals={"snakemake": Stand_in()})
-    except Stop:
-        pass
-    out[script] = sorted(m.__file__ for n, m in sys.modules.items()
-                         if (n == "replication" or n.startswith("replication.")) and getattr(m, "__file__", None))
+for script in sys.argv[2:]:
+    finder = modulefinder.ModuleFinder(path=[repo])      # the package only: third-party imports stay unresolved
+    finder.run_script(script)
+    out[script] = sorted(m.__file__ for n, m in finder.modules.items()
+                         if (n == "replication" or n.startswith("replication.")) and m.__file__)
 print(json.dumps(out))
 """
 
@@ -183,12 +176,12 @@ def rule_scripts():
 
 
 @pytest.fixture(scope="module")
-def runtime_imports():
-    """Rule -> the package files its script imports when it runs (relative to the repository)."""
+def script_imports():
+    """Rule -> the package files its script imports (``modulefinder``; relative to the repository)."""
     import json
     scripts = rule_scripts()
     paths = [str(REPO / "workflow" / "scripts" / f"{s}.py") for s in scripts.values()]
-    p = subprocess.run([sys.executable, "-c", _RUNTIME_IMPORTS, *paths], capture_output=True, text=True,
+    p = subprocess.run([sys.executable, "-c", _MODULEFINDER, str(REPO), *paths], capture_output=True, text=True,
                        timeout=300, cwd=REPO)
     assert p.returncode == 0, p.stderr[-3000:]
     files = json.loads(p.stdout)
@@ -205,22 +198,23 @@ def test_every_rule_script_is_found():
 
 
 @pytest.mark.slow
-def test_rule_inputs_cover_what_each_script_imports(fast_run, runtime_imports):
-    """Every package module a rule's script loads when it runs is among the rule's inputs, and
-    so are the data files it reads; a module no script loads is no rule's input."""
+def test_rule_code_inputs_are_exactly_what_each_script_imports(fast_run, script_imports):
+    """Each rule's Python inputs are its script and exactly the package modules ``modulefinder``
+    finds it importing (lazy imports included); its data inputs are the registry, schema and
+    template those modules read; a module no script imports is no rule's input."""
     _, _, dry, _, _ = fast_run
     inputs = {rule: {str(Path(f.strip()).resolve().relative_to(REPO)) for f in line.split(":", 1)[1].split(",")
                      if f.strip().startswith(str(REPO))}
               for rule, line in _rule_inputs(dry.stdout + dry.stderr).items()}
-    for rule, imported in runtime_imports.items():
+    for rule, imported in script_imports.items():
         assert rule in inputs, f"rule {rule} not in the dry run"
-        missing = imported - inputs[rule]
-        assert not missing, f"rule {rule} imports {sorted(missing)} but does not list them as inputs"
-        assert f"workflow/scripts/{rule_scripts()[rule]}.py" in inputs[rule]
+        script = f"workflow/scripts/{rule_scripts()[rule]}.py"
+        declared = {f for f in inputs[rule] if f.endswith(".py")}
+        assert declared == imported | {script}, (f"rule {rule}: missing {sorted(imported - declared)}, "
+                                                 f"extra {sorted(declared - imported - {script})}")
     assert "replication/registry.yaml" in inputs["claims"] and "replication/registry.yaml" in inputs["modal"]
     assert "replication/config.schema.yaml" in inputs["modal"]
     assert "replication/report/templates/report.html.j2" in inputs["report"]
-    # modules outside every closure (the CLI, the figure baseline) rerun nothing
     everything = set().union(*inputs.values())
     assert "replication/cli.py" not in everything
     assert "replication/report/figure_baseline.py" not in everything
@@ -237,14 +231,19 @@ def _downstream(rules, edges):
     return out
 
 
+#: Modules edited one after another: imported at the top, lazily (inside a function: paper by
+#: the report page, modal by the time-response stage), through a package ``__init__`` (hinf via
+#: ``replication.robust``), and a workflow script.
+EDITED = ["replication/model/weights.py", "replication/claims/compare.py", "replication/robust/hinf.py",
+          "replication/stages/paper.py", "replication/model/modal.py", "replication/settings.py",
+          "workflow/scripts/pid.py"]
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("module", ["replication/model/weights.py", "replication/claims/compare.py",
-                                    "replication/robust/hinf.py", "workflow/scripts/pid.py"])
-def test_editing_a_module_reruns_exactly_its_importers_and_their_downstream(tmp_path, fast_run, runtime_imports,
-                                                                            module):
-    """A copy of the workflow beside a finished fast run: nothing to do; then one module is
-    edited (its mtime moves) and the dry run schedules exactly the rules whose scripts import
-    it, and the rules downstream of those in the rule graph."""
+def test_editing_a_module_reruns_exactly_its_importers_and_their_downstream(tmp_path, fast_run, script_imports):
+    """A copy of the workflow beside a finished fast run: nothing to do; then each module of
+    :data:`EDITED` in turn is edited (its mtime moves) and the dry run schedules exactly the
+    rules whose scripts import it and the rules downstream of those in the rule graph."""
     import shutil
     run_dir, cfg, _, _, run = fast_run
     assert run.returncode == 0
@@ -270,16 +269,18 @@ def test_editing_a_module_reruns_exactly_its_importers_and_their_downstream(tmp_
     labels = dict(re.findall(r'(\d+)\[label = "(\w+)"', graph.stdout))
     edges = [(labels[a], labels[b]) for a, b in re.findall(r"(\d+) -> (\d+)", graph.stdout)]
 
-    target = work / module
-    later = target.stat().st_mtime + 3600
-    os.utime(target, (later, later))
-    after = dry()
-    assert after.returncode == 0, after.stderr[-2000:]
-    scheduled = set(re.findall(r"^(?:local)?rule (\w+):", after.stdout + after.stderr, flags=re.M)) - {"all"}
-    importers = {rule for rule, files in runtime_imports.items() if module in files}
-    if module.startswith("workflow/scripts/"):
-        importers = {rule for rule, s in rule_scripts().items() if f"workflow/scripts/{s}.py" == module}
-    assert importers, f"no rule imports {module}"
-    expected = _downstream(importers, edges) - {"all"}
-    assert scheduled == expected, (f"editing {module}: scheduled {sorted(scheduled)}, expected {sorted(expected)} "
-                                   f"(importers {sorted(importers)})")
+    for module in EDITED:
+        target = work / module
+        later = old + 7200
+        os.utime(target, (later, later))
+        after = dry()
+        os.utime(target, (old, old))                                      # back to unedited
+        assert after.returncode == 0, after.stderr[-2000:]
+        scheduled = set(re.findall(r"^(?:local)?rule (\w+):", after.stdout + after.stderr, flags=re.M)) - {"all"}
+        importers = {rule for rule, files in script_imports.items() if module in files}
+        if module.startswith("workflow/scripts/"):
+            importers = {rule for rule, s in rule_scripts().items() if f"workflow/scripts/{s}.py" == module}
+        assert importers, f"no rule imports {module}"
+        expected = _downstream(importers, edges) - {"all"}
+        assert scheduled == expected, (f"editing {module}: scheduled {sorted(scheduled)}, expected "
+                                       f"{sorted(expected)} (importers {sorted(importers)})")

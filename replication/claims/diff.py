@@ -39,18 +39,23 @@ DIFF_COLUMNS = ["id", "location", "reading", "A", "B", "change", "status"]
 DEFAULT_RTOL = 1e-3
 
 
-def read_claims(source):
+def read_claims(source, require_manifest=False):
     """Claims of one side as a DataFrame with :data:`BASELINE_COLUMNS`.
 
     Parameters
     ----------
     source : str or Path
         A results directory, a ``claims.csv`` file or a JSON baseline.
+    require_manifest : bool
+        A ``claims.csv`` must match the manifest its writer left (``./results``); when False
+        a table without one (a run of an older revision) is accepted, a damaged one never.
 
     Raises
     ------
     FileNotFoundError
         If no claims are found at ``source``.
+    ValueError
+        If the file is damaged, not a claims table, empty, or repeats an (id, reading) row.
     """
     path = Path(source)
     if path.is_dir():
@@ -60,19 +65,26 @@ def read_claims(source):
     if path.suffix == ".csv":
         from ..tables import table_problem
         problem = table_problem(path)
-        if problem and not problem.startswith("no manifest"):     # tables of older revisions have none
+        if problem and (require_manifest or not problem.startswith("no manifest")):
             raise ValueError(f"diff: {path}: {problem}")
-    if path.suffix == ".json":
-        try:
+    try:
+        if path.suffix == ".json":
             df = pd.DataFrame(json.loads(path.read_text()))
-        except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-            raise ValueError(f"diff: {path} is not a JSON baseline ({exc})") from None
-    else:
-        df = pd.read_csv(path, dtype={a: str for a in ALL_AXES} | {"published": str, "replicated": str},
-                         keep_default_na=False)
+        else:
+            df = pd.read_csv(path, dtype={a: str for a in ALL_AXES} | {"published": str, "replicated": str},
+                             keep_default_na=False)
+    except (ValueError, UnicodeDecodeError, pd.errors.ParserError) as exc:
+        raise ValueError(f"diff: {path} is not a claims table or JSON baseline ({str(exc).splitlines()[0]})") from None
     missing = set(BASELINE_COLUMNS) - set(df.columns)
     if missing:
         raise ValueError(f"diff: {path} lacks columns {sorted(missing)}")
+    if df.empty:
+        raise ValueError(f"diff: {path} has no claims")
+    dup = df[df.duplicated(["id", "reading"], keep=False)]
+    if not dup.empty:
+        first = dup.iloc[0]
+        raise ValueError(f"diff: {path} repeats {dup[['id', 'reading']].drop_duplicates().shape[0]} (id, reading) "
+                         f"rows, e.g. {first['id']!r} under {first['reading']!r}")
     return df[BASELINE_COLUMNS].astype(str)
 
 
@@ -152,7 +164,7 @@ def value_moved(a, b, published, rule, rtol=DEFAULT_RTOL):
     return abs(fb - fa) > rtol * max(abs(fa), abs(fb))
 
 
-def diff_claims(a, b, rtol=DEFAULT_RTOL, registry=None):
+def diff_claims(a, b, rtol=DEFAULT_RTOL, registry=None, a_is_paper=None):
     """Compare side ``a`` with side ``b`` (DataFrames of :data:`BASELINE_COLUMNS`).
 
     When ``a`` is the paper, every row of ``b`` is listed against its published value
@@ -166,13 +178,18 @@ def diff_claims(a, b, rtol=DEFAULT_RTOL, registry=None):
         Relative tolerance for values without printed digits.
     registry : list of Entry, optional
         Gives each claim's rule (default: the package registry).
+    a_is_paper : bool, optional
+        Whether ``a`` is :func:`paper_side` (default: every row of ``a`` has status
+        ``published`` and ``a`` is not empty).
 
     Returns
     -------
     DiffResult
     """
     rows, worse, changed, moved = [], 0, 0, 0
-    if (a["status"] == "published").all():
+    if a_is_paper is None:
+        a_is_paper = len(a) > 0 and bool((a["status"] == "published").all())
+    if a_is_paper:
         pub = a.set_index("id")["published"].to_dict()
         for _, r in b.iterrows():
             rows.append({"id": r["id"], "location": r["location"], "reading": r["reading"],
