@@ -1,9 +1,13 @@
 """Each stage's ``compute`` on the fast configuration, against closed forms and independent constructions.
 
 Every expected value here is rebuilt from the paper's printed equations and numbers (typed in below
-from the paper, not read from the registry), with numpy, scipy and python-control; no expected value
-comes from this package. Stages are computed once per module; the upstream tables go through the
-stages' own CSV path (``write_table``/``read_table``), as in the workflow.
+from the paper, not read from the registry), with numpy, scipy and python-control. The modal and plant
+stages are checked against the printed numbers directly; the downstream stages (stability, root loci,
+mu, time responses, PID, Monte Carlo) are checked as compositions: their expected values are rebuilt
+independently from the plant parameters and modal geometry of the upstream tables (which the first
+tests verify), not taken from the stage under test. Stages are computed once per module; the
+upstream tables go through the stages' own CSV path (``write_table``/``read_table``), as in the
+workflow.
 
 Independent constructions used throughout:
 
