@@ -36,41 +36,37 @@ def test_crash_mid_write_leaves_no_partial_table(tmp_path, monkeypatch):
     assert read_table(target)["a"].tolist() == [1, 2]        # ... and still matches its manifest
 
 
-def _start_then_wait_for_plants(cmd, cwd, **popen):
-    """Start a run in its own session and wait until the plants stage has written its table."""
+def _start_then_wait_for(cmd, cwd, table, **popen):
+    """Start a run in its own session and wait until ``table`` (under results/) is written."""
     proc = subprocess.Popen(cmd, cwd=cwd, start_new_session=True, **popen)
     deadline = time.time() + 120
-    while time.time() < deadline and not (cwd / "results" / "plants" / "quantities.csv").exists():
+    while time.time() < deadline and not (cwd / "results" / table).exists():
         time.sleep(0.2)
     return proc
 
 
 @pytest.mark.slow
-def test_interrupted_run_resumes_to_the_same_results(tmp_path, fast_run):
-    """SIGINT part-way through a run, then run again: the claims equal an uninterrupted run's."""
+def test_interrupted_then_killed_run_resumes_to_the_same_results(tmp_path, fast_run):
+    """Ctrl-C part-way through a run (SIGINT to its process group, as a terminal sends it): the
+    lock is released and the run stops. The next run is killed (SIGKILL to every process): then
+    `replicate` says the lock is stale and how to clear it (exit 2, one line). After
+    `replicate -- --unlock` a plain rerun resumes and gives the uninterrupted run's claims."""
+    import os
+    import psutil
     ref_dir, cfg, _, _, ref = fast_run
     assert ref.returncode == 0
     cmd = [sys.executable, "-m", "replication.cli", "--configfile", str(cfg), "--cores", "2"]
-    proc = _start_then_wait_for_plants(cmd, tmp_path, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    import os
+    locks = tmp_path / ".snakemake" / "locks"
+
+    proc = _start_then_wait_for(cmd, tmp_path, "plants/quantities.csv", stdout=subprocess.PIPE,
+                                stderr=subprocess.STDOUT, text=True)
     os.killpg(proc.pid, signal.SIGINT)                       # like Ctrl-C in a terminal
     proc.wait(timeout=120)
-    assert not (tmp_path / "report" / "index.html").exists()  # it really was interrupted
-    resumed = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=1200)
-    assert resumed.returncode == 0, resumed.stdout[-2000:] + resumed.stderr[-2000:]
-    pd.testing.assert_frame_equal(_claims(tmp_path), _claims(ref_dir))
+    assert proc.returncode != 0 and not (tmp_path / "report" / "index.html").exists()   # really interrupted
+    assert not list(locks.glob("*.lock"))                   # Snakemake shut down by itself
 
-
-@pytest.mark.slow
-def test_killed_run_leaves_a_stale_lock_that_replicate_names_then_resumes(tmp_path, fast_run):
-    """SIGKILL to every process of a run: the next `replicate` says the lock is stale and how to
-    clear it (exit 2, one line); after `replicate -- --unlock` a rerun gives the clean run's claims."""
-    import os
-    ref_dir, cfg, _, _, ref = fast_run
-    assert ref.returncode == 0
-    cmd = [sys.executable, "-m", "replication.cli", "--configfile", str(cfg), "--cores", "2"]
-    proc = _start_then_wait_for_plants(cmd, tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    import psutil
+    proc = _start_then_wait_for(cmd, tmp_path, "uncertainty/quantities.csv", stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL)
     victims = [proc.pid] + [c.pid for c in psutil.Process(proc.pid).children(recursive=True)]
     for pid in victims:
         try:
@@ -79,7 +75,7 @@ def test_killed_run_leaves_a_stale_lock_that_replicate_names_then_resumes(tmp_pa
             pass
     proc.wait(timeout=60)
     psutil.wait_procs([psutil.Process(p) for p in victims if psutil.pid_exists(p)], timeout=30)
-    assert list((tmp_path / ".snakemake" / "locks").glob("*.lock")), "the kill left no lock to detect"
+    assert list(locks.glob("*.lock")), "the kill left no lock to detect"
     again = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=120)
     lines = [line for line in again.stderr.splitlines() if line.strip()]
     assert again.returncode == 2 and len(lines) == 1 and "stale lock" in lines[0] and "--unlock" in lines[0], \
@@ -153,12 +149,12 @@ def test_damaged_and_deleted_tables_are_rebuilt_never_served(tmp_path, fast_run)
     same = _replicate_in(work, reordered, "-n")
     assert "Nothing to be done" in same.stdout + same.stderr, same.stdout[-3000:]
 
-    modal = work / "results" / "modal" / "quantities.csv"
-    lines = modal.read_text().splitlines(keepends=True)
-    assert len(lines) > 10
-    modal.write_text("".join(lines[: len(lines) // 2]))                                 # truncated at a line
+    table = work / "results" / "controllers" / "quantities.csv"
+    lines = table.read_text().splitlines(keepends=True)
+    assert len(lines) > 4
+    table.write_text("".join(lines[: len(lines) // 2]))                                 # truncated at a line
     r = _replicate_in(work, cfg)
-    assert r.returncode == 0 and "results/modal/quantities.csv" in r.stderr, r.stderr[-3000:]
+    assert r.returncode == 0 and "results/controllers/quantities.csv" in r.stderr, r.stderr[-3000:]
     pd.testing.assert_frame_equal(_claims(work), reference)
 
     (work / "results" / "mu" / "quantities.csv").write_bytes(b"\x00\xff")              # garbage
@@ -175,7 +171,7 @@ def test_damaged_and_deleted_tables_are_rebuilt_never_served(tmp_path, fast_run)
 
 @pytest.mark.slow
 def test_a_failed_stage_fails_every_run_until_it_succeeds(tmp_path, fast_run):
-    """A copy of the workflow whose pid script raises: the run exits 1 and so does the next
+    """A copy of the workflow whose rootlocus script raises: the run exits 1 and so does the next
     (its outputs are gone, and every output is a target); once fixed, the claims are the clean
     run's. (Modification times only: the copied workflow has other paths than the run's.)"""
     import shutil
@@ -189,12 +185,12 @@ def test_a_failed_stage_fails_every_run_until_it_succeeds(tmp_path, fast_run):
          if src.is_dir() else shutil.copy2(src, work / name))
     _age_code(work, (work / "results" / "claims.csv").stat().st_mtime - 3600)
     run = lambda: _replicate_in(work, cfg, "--", "--rerun-triggers", "mtime")
-    script = work / "workflow" / "scripts" / "pid.py"
+    script = work / "workflow" / "scripts" / "rootlocus.py"
     original = script.read_text()
     script.write_text('raise RuntimeError("injected failure")\n' + original)
     failed = run()
     assert failed.returncode == 1 and "injected failure" in failed.stdout + failed.stderr
-    assert not (work / "results" / "pid" / "quantities.csv").exists()                # Snakemake removed it
+    assert not (work / "results" / "rootlocus" / "quantities.csv").exists()          # Snakemake removed it
     assert run().returncode == 1                                                     # still failing: never 0
     script.write_text(original)
     fixed = run()

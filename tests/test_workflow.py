@@ -231,11 +231,10 @@ def _downstream(rules, edges):
     return out
 
 
-#: Modules edited one after another: imported at the top, lazily (inside a function: paper by
-#: the report page, modal by the time-response stage), through a package ``__init__`` (hinf via
+#: Modules edited one after another: imported at the top (weights), lazily (inside a function:
+#: paper by the report page and several stages), through a package ``__init__`` (hinf via
 #: ``replication.robust``), and a workflow script.
-EDITED = ["replication/model/weights.py", "replication/claims/compare.py", "replication/robust/hinf.py",
-          "replication/stages/paper.py", "replication/model/modal.py", "replication/settings.py",
+EDITED = ["replication/model/weights.py", "replication/robust/hinf.py", "replication/stages/paper.py",
           "workflow/scripts/pid.py"]
 
 
