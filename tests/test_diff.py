@@ -224,3 +224,22 @@ def test_full_replication_matches_the_committed_baseline(tmp_path):
     d = subprocess.run([sys.executable, "-m", "replication.cli", "diff", "--baseline", "--changed"], cwd=tmp_path,
                        capture_output=True, text=True)
     assert d.returncode == 0, d.stdout[-4000:]
+
+
+def test_a_revision_that_fails_to_build_is_one_line_with_exit_2(tmp_path):
+    """`replicate diff HEAD` whose build fails (here: a configuration the revision rejects) exits 2
+    with one line naming the revision and the kept log, and leaves no worktree behind."""
+    if subprocess.run(["git", "-C", str(REPO), "rev-parse", "HEAD"], capture_output=True).returncode != 0:
+        pytest.skip("not a git checkout")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("model:\n  payload_mass: -1\n")
+    write_baseline(A, tmp_path / "a.json")
+    before = subprocess.run(["git", "-C", str(REPO), "worktree", "list"], capture_output=True, text=True).stdout
+    r = _diff(tmp_path, "HEAD", "a.json", "--configfile", str(bad))
+    line = _one_line(r.stderr)
+    assert r.returncode == 2 and "HEAD" in line and "failed" in line and r.stdout == ""
+    log = Path(line.split("its log is ")[1].strip())
+    assert "payload_mass" in log.read_text()
+    log.unlink()
+    after = subprocess.run(["git", "-C", str(REPO), "worktree", "list"], capture_output=True, text=True).stdout
+    assert after == before
