@@ -1,7 +1,7 @@
 """The ``replicate`` command (argparse subcommands; ``replicate SUBCOMMAND --help`` for each).
 
     replicate [run] [--configfile FILE] [--config KEY=VALUE ...] [--cores N] [-n]
-              [--workflow-profile DIR] [-- SNAKEMAKE OPTIONS]
+              [--workflow-profile DIR] [TARGET ...] [-- SNAKEMAKE OPTIONS]
         Validate the configuration, then run the Snakemake workflow (all cores by
         default; an interrupted run resumes: jobs Snakemake marked incomplete rerun).
         ``--config`` takes dotted keys (``model.payload_mass=0.3``). Any other
@@ -106,6 +106,8 @@ def run_parser():
     ap.add_argument("--cores", "-c", type=_cores, default="all", help="cores (default all)")
     ap.add_argument("-n", "--dry-run", action="store_true", help="show what would run")
     ap.add_argument("--workflow-profile", help="Snakemake workflow profile (e.g. profiles/slurm)")
+    ap.add_argument("targets", nargs="*", metavar="TARGET",
+                    help="files or rules to build (default: everything, the report included)")
     return ap
 
 
@@ -247,13 +249,19 @@ def report_main(args, workdir):
 
 def check_registry(path=None):
     """Validate the registry before anything runs: its format (one line naming the entry and its
-    line) and that every compared entry names a stage that exists."""
+    line), and that every compared entry names a stage that exists and a quantity it writes."""
     from .claims.registry import load_registry
-    from .stages import AVAILABLE
+    from .stages import AVAILABLE, QUANTITIES
     for e in load_registry(path):
-        if not e.is_input and e.stage not in AVAILABLE:
+        if e.is_input:
+            continue
+        if e.stage not in AVAILABLE:
             raise ConfigError(f"registry entry {e.id!r} (line {e.line}): stage: expected one of "
                               f"{', '.join(AVAILABLE)}, got {e.stage!r}")
+        q = e.replicated.get("quantity")
+        if q not in QUANTITIES[e.stage]:
+            raise ConfigError(f"registry entry {e.id!r} (line {e.line}): replicated.quantity: expected one of "
+                              f"stage {e.stage!r}'s {', '.join(sorted(QUANTITIES[e.stage]))}, got {q!r}")
 
 
 def _is_snakemake(cmd):
@@ -401,6 +409,7 @@ def run_main(args, workdir):
         snake.append("--dry-run")
     if ns.workflow_profile:
         snake += ["--workflow-profile", ns.workflow_profile]
+    snake += ns.targets
     # An interrupted run leaves Snakemake's incomplete markers; tables are written
     # atomically, so rerunning those jobs is always safe: resume without asking.
     if "--rerun-incomplete" not in extra and "--ri" not in extra:

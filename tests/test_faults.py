@@ -102,6 +102,9 @@ def test_registry_errors_are_found_before_anything_runs(tmp_path):
     entry_line = int(str(exc.value).split("(line ")[1].split(")")[0])
     assert entry_line < line                                    # the entry's first line, above its stage field
     check_registry(REGISTRY_PATH)                               # the package registry passes
+    bad.write_text(text.replace("quantity: lambda_root", "quantity: lambda_rot", 1), encoding="utf-8")
+    with pytest.raises(ConfigError, match=r"replicated.quantity: expected one of .*got 'lambda_rot'"):
+        check_registry(bad)
 
 
 def _age_code(work, when):

@@ -63,6 +63,7 @@ def test_unknown_config_file(tmp_path):
     (("--configfiles", "a.yaml", "b.yaml"), "--configfiles"),
     (("--forcerun", "mu"), "--forcerun"),                    # Snakemake options go after --
     (("diif",), "diif"),
+    (("--cores", "1", "results/modal/quantities.csv", "--bogus"), "--bogus"),
     (("figures", "--baseline", "nowhere"), "figures"),
     (("report",), "report"),
 ])
@@ -122,6 +123,11 @@ def test_workflow_end_to_end(fast_run):
             assert e.stage not in AVAILABLE, row["id"]
         else:
             assert e.stage in AVAILABLE or e.published is None, row["id"]
+    # each stage writes exactly the quantities it declares (the names the registry is checked against)
+    from replication.stages import QUANTITIES
+    for stage in AVAILABLE:
+        written = set(pd.read_csv(tmp_path / "results" / stage / "quantities.csv")["quantity"])
+        assert written == QUANTITIES[stage], (stage, sorted(written ^ QUANTITIES[stage]))
     # the readings of config/fast.yaml: two lambda options give two rows for Eq. 31
     assert set(claims.loc[claims["id"] == "eq31.beta1", "lambdas"]) == {"printed", "exact"}
     for stem in ("fig06", "fig06_envelope", "fig07", "fig08", "fig09", "fig10", "fig11", "fig12", "fig13", "fig14", "fig15",
