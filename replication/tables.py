@@ -91,11 +91,13 @@ def _manifest_path(path):
     return path.with_name(f".{path.name}.manifest.json")
 
 
-def table_problem(path):
+def table_problem(path, require_manifest=True):
     """Why the table at ``path`` cannot be trusted, or None when it matches its manifest.
 
     :func:`write_table` records each table's row count, columns and SHA-256 in a manifest
-    beside it; a table truncated, overwritten or edited since then no longer matches.
+    beside it; a table truncated, overwritten or edited since then no longer matches. With
+    ``require_manifest=False`` a table without a manifest (written by an older revision)
+    is accepted; a manifest that does not match never is.
     """
     path = Path(path)
     if not path.is_file():
@@ -104,7 +106,7 @@ def table_problem(path):
     try:
         manifest = json.loads(mpath.read_text())
     except FileNotFoundError:
-        return "no manifest (not written by this workflow's writer)"
+        return "no manifest (not written by this workflow's writer)" if require_manifest else None
     except (json.JSONDecodeError, UnicodeDecodeError):
         return "its manifest is unreadable"
     digest = hashlib.sha256(path.read_bytes()).hexdigest()
@@ -129,7 +131,7 @@ def remove_table(path):
     _manifest_path(path).unlink(missing_ok=True)
 
 
-def read_table(path, columns=None, **read_csv):
+def read_table(path, columns=None, require_manifest=True, **read_csv):
     """Read a results table after verifying it against its manifest.
 
     Reading-axis columns stay text (``"0"``, ``"*"``, ``"exact"``).
@@ -139,6 +141,8 @@ def read_table(path, columns=None, **read_csv):
     path : str or Path
     columns : sequence of str, optional
         Columns the table must have.
+    require_manifest : bool
+        See :func:`table_problem`.
     **read_csv
         Passed to :func:`pandas.read_csv` (``dtype`` is merged with the axis columns).
 
@@ -147,7 +151,7 @@ def read_table(path, columns=None, **read_csv):
     TableError
         One line naming the table: missing, damaged, or without an expected column.
     """
-    problem = table_problem(path)
+    problem = table_problem(path, require_manifest)
     if problem:
         raise TableError(f"table {path}: {problem}; rerun `replicate` to rebuild it")
     head = pd.read_csv(path, nrows=0).columns

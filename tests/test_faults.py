@@ -90,7 +90,7 @@ def test_interrupted_then_killed_run_resumes_to_the_same_results(tmp_path, fast_
 def test_registry_errors_are_found_before_anything_runs(tmp_path):
     """An unknown stage (a typo) is an error naming the entry and its line, not a silent `pending`."""
     from replication.claims.registry import REGISTRY_PATH
-    from replication.cli import check_registry
+    from replication.runner import check_registry
     from replication.errors import ConfigError
     text = REGISTRY_PATH.read_text(encoding="utf-8")
     assert "stage: modal\n" in text

@@ -28,7 +28,6 @@ from pathlib import Path
 
 import pandas as pd
 
-from .readings import ALL_AXES
 from .registry import load_registry, printed_decimals
 
 #: Order of statuses from best to worst; not-determinable and pending rank together.
@@ -62,17 +61,16 @@ def read_claims(source, require_manifest=False):
         path = path / "claims.csv"
     if not path.is_file():
         raise FileNotFoundError(f"diff: expected a results directory, claims.csv or JSON baseline, got {str(source)!r}")
-    if path.suffix == ".csv":
-        from ..tables import table_problem
-        problem = table_problem(path)
-        if problem and (require_manifest or not problem.startswith("no manifest")):
-            raise ValueError(f"diff: {path}: {problem}")
+    from ..errors import TableError
+    from ..tables import read_table
     try:
         if path.suffix == ".json":
             df = pd.DataFrame(json.loads(path.read_text()))
         else:
-            df = pd.read_csv(path, dtype={a: str for a in ALL_AXES} | {"published": str, "replicated": str},
-                             keep_default_na=False)
+            df = read_table(path, require_manifest=require_manifest, dtype={"published": str, "replicated": str},
+                            keep_default_na=False)
+    except TableError as exc:
+        raise ValueError(f"diff: {exc}") from None
     except (ValueError, UnicodeDecodeError, pd.errors.ParserError) as exc:
         raise ValueError(f"diff: {path} is not a claims table or JSON baseline ({str(exc).splitlines()[0]})") from None
     missing = set(BASELINE_COLUMNS) - set(df.columns)
