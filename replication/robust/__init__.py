@@ -13,12 +13,17 @@ from .lti import (STABILITY_TOL, freqresp, hinfnorm, invariant_zeros, is_stable,
 from .mu import MuResult, mussv
 from .peak import MuPeak, mu_peak
 from .reduce import ReductionResult, reduce
+from .robstab import RobstabResult, robstab
 from .structure import Block, BlockStructure
 from .ucover import UcoverResult, relative_error, ucover
+from .uncertain import (RealParameter, Uncertain, UncertainError, append, feedback, hstack, inv, parallel,
+                        series, ureal, uss, utf, vstack)
 
 lft = lft_lower
 
 __all__ = ["STABILITY_TOL", "Block", "BlockStructure", "HinfError", "HinfResult", "MagnitudeFit", "MuResult",
-           "MuPeak", "MusynResult", "ReductionResult", "UcoverResult", "fit_magnitude", "freqresp", "hinfnorm",
-           "hinfsyn", "invariant_zeros", "is_stable", "lft", "lft_lower", "lft_upper", "mu_peak", "musyn",
-           "mussv", "on_imaginary_axis", "reduce", "relative_error", "stability_class", "ucover"]
+           "MuPeak", "MusynResult", "RealParameter", "ReductionResult", "RobstabResult", "UcoverResult", "Uncertain",
+           "UncertainError", "append", "feedback", "fit_magnitude", "freqresp", "hinfnorm", "hinfsyn", "hstack",
+           "inv", "invariant_zeros", "is_stable", "lft", "lft_lower", "lft_upper", "mu_peak", "musyn", "mussv",
+           "on_imaginary_axis", "parallel", "reduce", "relative_error", "robstab", "series", "stability_class",
+           "ucover", "ureal", "uss", "utf", "vstack"]

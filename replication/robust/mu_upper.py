@@ -127,7 +127,9 @@ def dscale_complex(Ms, structure, max_iter=60, tol=1e-10):
 def ab13md(Ms, structure):
     """Upper bound by SLICOT AB13MD (Fan-Tits-Doyle), warm-started frequency to frequency.
 
-    Applies to square full complex blocks and unrepeated real or complex scalars.
+    Applies to square full complex blocks and unrepeated real or complex scalars. With real
+    blocks every frequency starts cold: a warm start from another frequency can send AB13MD's
+    iteration into a loop that never returns (seen on a 2 x 2 pure-real problem near omega = 0).
     """
     if not structure.ab13md_compatible:
         raise ValueError("ab13md: expected square full blocks and unrepeated scalars")
@@ -138,6 +140,7 @@ def ab13md(Ms, structure):
     X = np.zeros((F, n, n), dtype=complex)
     G = np.zeros((F, n, n), dtype=complex)
     x = None
+    warm = not structure.has_real
     for k in range(F):
         if n == 1 and itype[0] == 1:
             m = Ms[k, 0, 0]
@@ -146,7 +149,10 @@ def ab13md(Ms, structure):
             X[k] = 1.0
             continue
         try:
-            bound, d, g, x = slycot.ab13md(Ms[k], nblock, itype, x)
+            if warm and x is not None:
+                bound, d, g, x = slycot.ab13md(Ms[k], nblock, itype, x)
+            else:
+                bound, d, g, x = slycot.ab13md(Ms[k], nblock, itype)
         except SlycotArithmeticError:  # a warm start from a distant frequency can fail; retry cold
             bound, d, g, x = slycot.ab13md(Ms[k], nblock, itype)
         upper[k] = bound

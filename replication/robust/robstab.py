@@ -1,0 +1,276 @@
+"""``robstab``: the robust-stability margin of an uncertain system over its real parameter box,
+with a certified lower bound and a confirmed upper bound (MATLAB's ``robstab``).
+
+For ``F_u(M, Delta)`` with M(s) stable, a pole reaches the closed right half-plane for some
+Delta in the box scaled by k only if det(I - M_11(j omega) Delta) = 0 for some omega in
+[0, inf] and ||Delta|| <= k. So
+
+    k_lower = 1 / sup_omega mu_upper(M_11(j omega))
+
+is a lower bound of the margin (the supremum located by :func:`replication.robust.mu_peak`,
+which evaluates omega = 0, where real mu is discontinuous, and omega -> inf, the static map
+D_11 of well-posedness). The upper bound is a perturbation found by a search over the box
+(the mu lower bound's perturbation, the box's vertex directions and a local refinement) whose
+substitution into the original expression (:meth:`Uncertain.sample`) has a pole on or right
+of the imaginary axis: an upper bound is never reported unless that substitution confirms it.
+"""
+
+from dataclasses import dataclass
+from itertools import product
+
+import numpy as np
+import scipy.optimize
+
+from .lti import STABILITY_TOL, ssdata, stability_class
+from .peak import mu_peak
+from .uncertain import UncertainError, _close_delta, as_uncertain
+
+
+@dataclass(frozen=True)
+class RobstabResult:
+    """Robust-stability margin of an uncertain system.
+
+    Attributes
+    ----------
+    margin : tuple of float
+        (lower, upper): the system is stable for every parameter within ``lower`` times its
+        declared half-range of the centre (certified by the mu upper bound), and a parameter
+        set ``upper`` times the half-range away puts a pole on or right of the axis
+        (confirmed by substitution; inf when none was found up to ``search_limit``).
+    frequency : float
+        Frequency [rad/s] of the pole that the destabilising perturbation puts on the axis
+        (|Im p|; NaN when none was found).
+    peak_frequency : float
+        Where the mu upper bound peaks [rad/s] (0 and inf possible).
+    destabilizing : dict
+        Parameter name -> value (in its units) of the confirmed destabilising perturbation
+        (empty when none was found).
+    max_real_pole : float
+        Largest real part of the poles at ``destabilizing`` (by substitution).
+    mu_upper : float
+        sup over omega of the mu upper bound (1 / margin[0]).
+    structure : tuple
+        (name, repeat count) of the Delta blocks analysed.
+    evaluations : int
+        Frequencies at which mu was bounded.
+    report : str
+        One paragraph stating the margin, where and what destabilises.
+    """
+
+    margin: tuple
+    frequency: float
+    peak_frequency: float
+    destabilizing: dict
+    max_real_pole: float
+    mu_upper: float
+    structure: tuple
+    evaluations: int
+    report: str
+
+    @property
+    def stable(self):
+        """True / False when the margin is certified above / confirmed below 1; None between."""
+        lo, hi = self.margin
+        if lo > 1:
+            return True
+        if hi <= 1:
+            return False
+        return None
+
+
+def _abscissa(M, k, blocks, d):
+    """Largest real part of the poles of the LFT at normalised deltas ``d`` (per block)."""
+    vec = np.concatenate([np.full(kk, di) for (_, kk), di in zip(blocks, d)]) if blocks else np.zeros(0)
+    try:
+        a = _close_delta(M, vec, k)[0]
+    except UncertainError:
+        return np.inf                                   # ill-posed there: counts as unstable
+    if not a.size:
+        return -np.inf
+    return float(np.linalg.eigvals(a).real.max())
+
+
+def _first_crossing(f, direction, t_max, n_scan=32, iters=50):
+    """Smallest t in (0, t_max] with f(t d) >= 0 on a scan, bisected; inf if none."""
+    ts = t_max * np.geomspace(1e-3, 1.0, n_scan)
+    prev = 0.0
+    for t in ts:
+        if f(t * direction) >= 0:
+            lo, hi = prev, t
+            for _ in range(iters):
+                mid = 0.5 * (lo + hi)
+                if f(mid * direction) >= 0:
+                    hi = mid
+                else:
+                    lo = mid
+                if hi - lo <= 1e-10 * hi:
+                    break
+            return hi
+        prev = t
+    return np.inf
+
+
+def _search(U, t_max, seeds, n_vertices=256, seed=0, n_refine=2):
+    """Smallest ||delta||_inf (normalised) found with a pole on or right of the axis, and its delta."""
+    M, k, blocks = U.M, U.nw, U.blocks
+    p = len(blocks)
+    if p == 0:
+        return np.inf, None
+
+    def f(d):
+        # a pole on the axis within rounding counts: max Re >= -tol * max(1, |p|) is approximated by
+        # the strict test on the shifted abscissa
+        return _abscissa(M, k, blocks, d) + STABILITY_TOL
+
+    dirs = [np.asarray(s, dtype=float) for s in seeds]
+    if 2 ** p <= n_vertices:
+        dirs += [np.array(v, dtype=float) for v in product((-1.0, 1.0), repeat=p)]
+    else:
+        rng = np.random.default_rng(seed)
+        dirs += list(rng.choice([-1.0, 1.0], size=(n_vertices, p)))
+    dirs += [np.eye(p)[i] * s for i in range(p) for s in (-1.0, 1.0)]
+    best_t, best_d = np.inf, None
+    found = []
+    for d in dirs:
+        nd = np.abs(d).max()
+        if not nd > 0:
+            continue
+        d = d / nd
+        t = _first_crossing(f, d, min(t_max, best_t * 1.0000001) if np.isfinite(best_t) else t_max)
+        if np.isfinite(t):
+            found.append((t, d))
+            if t < best_t:
+                best_t, best_d = t, d
+    # local refinement of the best few: minimise t over directions on the unit infinity sphere
+    found.sort(key=lambda x: x[0])
+    for t0, d0 in found[:n_refine]:
+        def obj(x):
+            y = np.tanh(x)
+            ny = np.abs(y).max()
+            if ny < 1e-6:
+                return t_max * 10
+            tt = _first_crossing(f, y / ny, min(t_max, best_t * 1.5), n_scan=12, iters=30)
+            return tt if np.isfinite(tt) else t_max * 10
+        x0 = np.arctanh(np.clip(d0, -0.999, 0.999))
+        res = scipy.optimize.minimize(obj, x0, method="Nelder-Mead",
+                                      options=dict(maxfev=25 * p, xatol=1e-4, fatol=1e-6 * max(t0, 1e-12)))
+        y = np.tanh(res.x)
+        y = y / np.abs(y).max()
+        t = _first_crossing(f, y, min(t_max, best_t * 1.5))
+        if t < best_t:
+            best_t, best_d = t, y
+    return best_t, (None if best_d is None else best_t * best_d)
+
+
+def _confirm(U, delta_vec):
+    """Substitute the perturbation into the original expression: (values, max Re, |Im| of that
+    pole, confirmed) where confirmed means a pole on or right of the axis."""
+    names = [n for n, _ in U.blocks]
+    values = {n: float(U.parameters[n].value(d)) for n, d in zip(names, delta_vec)}
+    sys = U.sample(values)
+    A = ssdata(sys)[0]
+    poles = np.linalg.eigvals(A) if A.size else np.zeros(0)
+    if not poles.size:
+        return values, -np.inf, np.nan, False
+    i = int(np.argmax(poles.real))
+    return values, float(poles.real[i]), float(abs(poles.imag[i])), stability_class(poles) != "stable"
+
+
+def robstab(usys, omega=None, *, search_limit=10.0, rtol=1e-6, n_starts=2, n_vertices=256, seed=0):
+    """Robust-stability margin of an uncertain system over its real parameter box.
+
+    Parameters
+    ----------
+    usys : Uncertain
+        A dynamic uncertain system (:func:`replication.robust.uss`, :func:`utf`, a closed loop
+        built with :func:`replication.robust.uncertain.feedback`, ...).
+    omega : array_like, optional
+        Starting frequency grid of the mu peak search [rad/s] (default from the poles).
+    search_limit : float
+        Largest perturbation (in units of the declared ranges) the destabilising search tries.
+    rtol : float
+        Relative precision of the mu peak's frequency.
+    n_starts : int
+        Local maxima of the starting sweep that the peak search refines.
+    n_vertices : int
+        Vertex directions tried by the search (all 2^p when 2^p <= n_vertices).
+    seed : int
+        Seed of the random vertex directions (p large).
+
+    Returns
+    -------
+    RobstabResult
+
+    Raises
+    ------
+    UncertainError
+        If ``usys`` is static or has no uncertain parameters.
+    RuntimeError
+        If a substitution-confirmed destabilising perturbation lies inside the certified margin
+        (the two bounds contradict each other: a bug, never reported as a result).
+
+    Notes
+    -----
+    Repeated parameters are bounded as independent scalars, one per repetition (every
+    repetition analysed as a separate real delta), by SLICOT AB13MD's mixed-mu upper bound:
+    the set of such perturbations contains the repeated ones, so the bound stays certified,
+    and is conservative by the gap that ``margin`` shows. The margin is measured from the
+    centre of each range (where delta = 0); a range not centred on the nominal is scaled about
+    its centre.
+    """
+    U = as_uncertain(usys)
+    if U.is_static:
+        raise UncertainError("robstab: expected an uncertain system with states, got a static matrix")
+    if not U.blocks:
+        raise UncertainError("robstab: the system has no uncertain parameters (or none survives the LFT "
+                             "reduction)")
+    M, k, blocks = U.M, U.nw, U.blocks
+    names = [n for n, _ in blocks]
+    A = M.a
+    pol0 = np.linalg.eigvals(A) if A.size else np.zeros(0)
+    if stability_class(pol0) != "stable":
+        values, mx, fr, _ = _confirm(U, np.zeros(len(names)))
+        rep = (f"The system is not stable at the centre of the parameter ranges (max Re of its poles "
+               f"{mx:.4g}): the robust-stability margin is 0.")
+        return RobstabResult((0.0, 0.0), fr, np.nan, values, mx, np.inf, tuple(blocks), 0, rep)
+    # upper bound: search, then confirm by substitution
+    seeds = []
+    t_hi, dvec = _search(U, search_limit, seeds, n_vertices=n_vertices, seed=seed)
+    upper, destab, mxr, crit = np.inf, {}, np.nan, np.nan
+    if dvec is not None:
+        for bump in (1.0, 1 + 1e-9, 1 + 1e-7, 1 + 1e-5):
+            values, mx, fr, ok = _confirm(U, dvec * bump)
+            if ok:
+                upper, destab, mxr, crit = float(t_hi * bump), values, mx, fr
+                break
+    # lower bound: mu upper bound of M_11, each repetition an independent real scalar
+    from control import ss
+    M11 = ss(M.a, M.b[:, :k], M.c[:k], M.d[:k, :k])
+    blk = [[-1, 0]] * k
+    extra = [crit] if np.isfinite(crit) and crit > 0 else []
+    pk = mu_peak(M11, blk, omega=omega, frequencies=extra, rtol=rtol, n_starts=n_starts, lower=False)
+    mu_up = float(pk.upper)
+    lower = np.inf if mu_up <= 0 else 1.0 / mu_up
+    if lower > upper * (1 + 1e-6):
+        raise RuntimeError(f"robstab: a perturbation of size {upper:.6g} (confirmed by substitution) lies inside "
+                           f"the certified margin {lower:.6g}; this is a bug")
+    lower = min(lower, upper)
+    where = "omega = 0" if pk.frequency == 0 else ("omega -> inf" if np.isinf(pk.frequency)
+                                                    else f"{pk.frequency:.6g} rad/s")
+    reps = ", ".join(f"{n} x{kk}" for n, kk in blocks)
+    if np.isfinite(upper):
+        pert = ", ".join(f"{n} = {v:.6g}" for n, v in destab.items())
+        up_txt = (f"a perturbation of {upper:.4g} times the ranges ({pert}) puts a pole at "
+                  f"{mxr:+.3g} {'+-' if crit > 0 else ''}{'%.6g' % crit + 'j' if crit > 0 else ''} "
+                  f"(confirmed by substitution), so the margin is at most {upper:.4g}")
+    else:
+        up_txt = f"no destabilising perturbation was found up to {search_limit:g} times the ranges"
+    verdict = ("robustly stable over the declared ranges" if lower > 1 else
+               "not robustly stable over the declared ranges" if upper <= 1 else
+               "undecided over the declared ranges (the bounds straddle 1)")
+    rep = (f"Robust-stability margin in [{lower:.4g}, {upper:.4g}] times the declared ranges about their centres: "
+           f"the mixed-mu upper bound of the {k} uncertainty channels ({reps}; repetitions bounded as independent "
+           f"real scalars) peaks at {mu_up:.4g} at {where} (refined peak search, {pk.evaluations} frequencies), so "
+           f"every parameter set within {lower:.4g} times the ranges is stable; {up_txt}. The system is {verdict}.")
+    return RobstabResult((float(lower), float(upper)), float(crit), float(pk.frequency), destab, float(mxr), mu_up,
+                         tuple(blocks), int(pk.evaluations), rep)

@@ -1,0 +1,942 @@
+"""Uncertain real parameters, matrices and systems as linear fractional transformations
+(MATLAB's ``ureal``, ``umat``, ``uss``, ``tf`` with uncertain coefficients).
+
+An uncertain object is the upper LFT ``F_u(M, Delta)``: M is a state space with inputs
+[w; u] and outputs [z; y], closed by w = Delta z with
+
+    Delta = diag(delta_1 I_k1, ..., delta_p I_kp),   delta_i in [-1, 1],
+
+one repeated real scalar per named parameter. A parameter ``a`` with range [lo, hi] is
+``a = c + h delta`` (c = (lo + hi) / 2, h = (hi - lo) / 2), so delta = 0 is the centre of
+the range and |delta| <= 1 the declared range: margins of :func:`replication.robust.robstab`
+are in these units. The object's ``blocks`` list (name, repeat count) in the order of the
+Delta channels; :meth:`Uncertain.lft` returns (M, blk) in :func:`replication.robust.mussv`'s
+convention (``[-k, 0]`` per parameter).
+
+Every object also keeps how it was built, so :meth:`Uncertain.sample` substitutes numbers
+into the original expression (python-control and numpy arithmetic), independently of the
+LFT: tests use it to verify the LFT.
+
+Arithmetic: ``+ - *`` (``*`` is matrix/series product), ``/`` by an invertible uncertain
+object (``a / b = a b^-1``), ``**`` with integer exponents, ``@``; :func:`utf`,
+:func:`uss`, :func:`feedback`, :func:`series`, :func:`parallel`, :func:`append`,
+:func:`hstack`, :func:`vstack`, indexing ``U[i, j]``. After each operation the LFT is
+reduced block by block (1-D Kalman decompositions of each Delta block and of the states),
+which removes repetitions a parameter does not need; :attr:`Uncertain.repetitions` reports
+what is left.
+"""
+
+from dataclasses import dataclass, field
+from numbers import Number
+
+import control
+import numpy as np
+
+from .lti import ssdata
+
+#: Relative tolerance of the rank decisions of the LFT reduction.
+REDUCTION_TOL = 1e-11
+
+
+class UncertainError(ValueError):
+    """A malformed uncertain object or operation (bad range, unknown name, ill-posed LFT)."""
+
+
+@dataclass(frozen=True)
+class RealParameter:
+    """One real uncertain parameter.
+
+    Attributes
+    ----------
+    name : str
+    nominal : float
+        Nominal value (what :attr:`Uncertain.nominal` substitutes).
+    lower, upper : float
+        The declared range, lower < upper.
+    """
+
+    name: str
+    nominal: float
+    lower: float
+    upper: float
+
+    @property
+    def center(self):
+        """Value at delta = 0."""
+        return 0.5 * (self.lower + self.upper)
+
+    @property
+    def half_width(self):
+        """Value change per unit of delta."""
+        return 0.5 * (self.upper - self.lower)
+
+    def value(self, delta):
+        """Parameter value at normalised ``delta`` (delta in [-1, 1] spans the range)."""
+        return self.center + self.half_width * np.asarray(delta, dtype=float)
+
+    def delta(self, value):
+        """Normalised delta of a parameter value."""
+        return (np.asarray(value, dtype=float) - self.center) / self.half_width
+
+
+def ureal(name, nominal, *, percent=None, plusminus=None, range=None):
+    """A real uncertain parameter, like MATLAB's ``ureal``.
+
+    Parameters
+    ----------
+    name : str
+        Identifier (used by ``sample`` and in the block structure).
+    nominal : float
+    percent : float, optional
+        Range nominal * (1 -+ percent / 100) (percent > 0; nominal != 0).
+    plusminus : float or (float, float), optional
+        Range nominal - d, nominal + d (or nominal - d1, nominal + d2); d > 0.
+    range : (float, float), optional
+        Range (lo, hi) with lo <= nominal <= hi and lo < hi.
+
+    Exactly one of ``percent``, ``plusminus``, ``range`` is given.
+
+    Returns
+    -------
+    Uncertain
+        The 1 x 1 static uncertain object ``c + h delta``.
+
+    Raises
+    ------
+    UncertainError
+        If the range is zero-width or inverted, the nominal is outside it, or not exactly one
+        range keyword is given.
+    """
+    if not isinstance(name, str) or not name.isidentifier():
+        raise UncertainError(f"ureal name: expected an identifier, got {name!r}")
+    nominal = float(nominal)
+    given = [k for k, v in (("percent", percent), ("plusminus", plusminus), ("range", range)) if v is not None]
+    if len(given) != 1:
+        raise UncertainError(f"ureal {name!r}: expected exactly one of percent, plusminus, range; got "
+                             f"{', '.join(given) or 'none'}")
+    if percent is not None:
+        if not float(percent) > 0:
+            raise UncertainError(f"ureal {name!r} percent: expected > 0, got {percent!r}")
+        d = abs(nominal) * float(percent) / 100.0
+        lo, hi = nominal - d, nominal + d
+    elif plusminus is not None:
+        d = np.atleast_1d(np.asarray(plusminus, dtype=float))
+        if d.size == 1:
+            d = np.r_[d, d]
+        if d.size != 2 or np.any(d < 0):
+            raise UncertainError(f"ureal {name!r} plusminus: expected d >= 0 or (d1, d2) >= 0, got {plusminus!r}")
+        lo, hi = nominal - d[0], nominal + d[1]
+    else:
+        r = np.asarray(range, dtype=float).ravel()
+        if r.size != 2:
+            raise UncertainError(f"ureal {name!r} range: expected (lo, hi), got {range!r}")
+        lo, hi = float(r[0]), float(r[1])
+        if not hi > lo:
+            raise UncertainError(f"ureal {name!r}: expected a range lo < hi, got ({lo:g}, {hi:g}) (zero-width or "
+                                 "inverted)")
+        if not lo <= nominal <= hi:
+            raise UncertainError(f"ureal {name!r}: expected lo <= nominal <= hi, got range ({lo:g}, {hi:g}) "
+                                 f"and nominal {nominal:g}")
+    if not (np.isfinite(lo) and np.isfinite(hi)) or not hi > lo:
+        raise UncertainError(f"ureal {name!r}: expected a range lo < hi, got ({lo:g}, {hi:g}) (zero-width or "
+                             "inverted)")
+    p = RealParameter(name, nominal, float(lo), float(hi))
+    c, h = p.center, p.half_width
+    # y = c u + h w, z = u, w = delta z
+    M = _SS(np.zeros((0, 0)), np.zeros((0, 2)), np.zeros((2, 0)), np.array([[0.0, 1.0], [h, c]]))
+    return Uncertain(M, ((name, 1),), {name: p}, lambda v, _n=name: np.array([[float(v[_n])]]))
+
+
+# ---------------------------------------------------------------------------------------------
+# plain state-space arrays (inputs [w; u], outputs [z; y])
+
+@dataclass(frozen=True)
+class _SS:
+    a: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+    d: np.ndarray
+
+    @property
+    def n(self):
+        return self.a.shape[0]
+
+
+def _blockdiag(*mats):
+    rows = sum(m.shape[0] for m in mats)
+    cols = sum(m.shape[1] for m in mats)
+    out = np.zeros((rows, cols))
+    r = c = 0
+    for m in mats:
+        out[r:r + m.shape[0], c:c + m.shape[1]] = m
+        r += m.shape[0]
+        c += m.shape[1]
+    return out
+
+
+def _static(x):
+    """A numeric constant as a 2-D float array."""
+    arr = np.asarray(x, dtype=float)
+    if arr.ndim == 0:
+        arr = arr.reshape(1, 1)
+    if arr.ndim == 1:
+        arr = arr.reshape(1, -1)
+    if arr.ndim != 2:
+        raise UncertainError(f"expected a scalar, vector or matrix, got shape {arr.shape}")
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class Uncertain:
+    """An uncertain matrix or system ``F_u(M, Delta)`` (see the module docstring).
+
+    Attributes
+    ----------
+    M : _SS
+        Realisation with inputs [w; u], outputs [z; y] (w, z the Delta channels).
+    blocks : tuple of (str, int)
+        Parameter name and repeat count of each Delta block, in channel order.
+    parameters : dict
+        Name -> :class:`RealParameter`.
+    """
+
+    M: _SS
+    blocks: tuple
+    parameters: dict
+    _direct: object = field(repr=False)
+
+    __array_ufunc__ = None          # numpy arrays defer to our reflected operators (ndarray * U)
+
+    # -- shape ------------------------------------------------------------------------------
+    @property
+    def nw(self):
+        """Number of Delta channels (sum of repeat counts)."""
+        return sum(k for _, k in self.blocks)
+
+    @property
+    def ninputs(self):
+        return self.M.d.shape[1] - self.nw
+
+    @property
+    def noutputs(self):
+        return self.M.d.shape[0] - self.nw
+
+    @property
+    def shape(self):
+        return (self.noutputs, self.ninputs)
+
+    @property
+    def nstates(self):
+        return self.M.n
+
+    @property
+    def is_static(self):
+        """True for an uncertain matrix (no states)."""
+        return self.M.n == 0 and not getattr(self._direct, "dynamic", False)
+
+    @property
+    def repetitions(self):
+        """Repeat count of each parameter in the LFT (dict name -> count)."""
+        return dict(self.blocks)
+
+    def __repr__(self):
+        reps = ", ".join(f"{n} x{k}" for n, k in self.blocks) or "none"
+        kind = "matrix" if self.is_static else f"system, {self.nstates} states"
+        return f"<Uncertain {kind} {self.noutputs}x{self.ninputs}; parameters: {reps}>"
+
+    # -- evaluation ---------------------------------------------------------------------------
+    def lft(self):
+        """(M, blk): M as a python-control StateSpace (inputs [w; u], outputs [z; y]) and the
+        block structure in :func:`replication.robust.mussv`'s convention (``[-k, 0]`` per
+        parameter, in :attr:`blocks` order)."""
+        blk = [[-k, 0] for _, k in self.blocks]
+        return control.ss(self.M.a, self.M.b, self.M.c, self.M.d), blk
+
+    def _deltas(self, values, normalised):
+        unknown = sorted(set(values) - set(self.parameters))
+        if unknown:
+            raise UncertainError(f"sample: unknown parameter(s) {', '.join(map(repr, unknown))}; expected "
+                                 f"names among {sorted(self.parameters)}")
+        out = {}
+        for name, p in self.parameters.items():
+            v = values.get(name, 0.0 if normalised else p.nominal)
+            out[name] = float(v) if normalised else float(p.delta(v))
+        return out
+
+    def evaluate_lft(self, deltas):
+        """The LFT closed at normalised ``deltas`` (dict name -> delta; missing = 0, the centre).
+
+        This is the LFT arithmetic (used by the robust-stability search); :meth:`sample`
+        substitutes into the original expression instead.
+
+        Returns
+        -------
+        control.StateSpace or numpy.ndarray
+        """
+        d = self._deltas(deltas, normalised=True)
+        a, b, c, dd = _close_delta(self.M, self._delta_vector(d), self.nw)
+        if self.is_static:
+            return dd
+        return control.ss(a, b, c, dd)
+
+    def _delta_vector(self, deltas):
+        return np.concatenate([np.full(k, deltas[name]) for name, k in self.blocks]) if self.blocks else np.zeros(0)
+
+    def sample(self, values=None, n=None, *, seed=None):
+        """Substitute parameter values into the original expression.
+
+        Parameters
+        ----------
+        values : dict, optional
+            Name -> value in the parameter's units; missing parameters take their nominal value.
+        n : int, optional
+            Instead of ``values``: ``n`` draws, each parameter uniform on its range.
+        seed : int, optional
+            Seed of the draws.
+
+        Returns
+        -------
+        control.StateSpace or numpy.ndarray, or (list, list of dict) when ``n`` is given
+            The system (or matrix) at the values; with ``n``, the samples and their values.
+
+        Raises
+        ------
+        UncertainError
+            For a name that is not a parameter of this object.
+        """
+        if isinstance(values, (int, np.integer)) and n is None:
+            values, n = None, int(values)
+        if n is not None:
+            rng = np.random.default_rng(seed)
+            draws = [{k: float(rng.uniform(p.lower, p.upper)) for k, p in self.parameters.items()}
+                     for _ in range(int(n))]
+            return [self.sample(v) for v in draws], draws
+        values = dict(values or {})
+        unknown = sorted(set(values) - set(self.parameters))
+        if unknown:
+            raise UncertainError(f"sample: unknown parameter(s) {', '.join(map(repr, unknown))}; expected "
+                                 f"names among {sorted(self.parameters)}")
+        full = {k: float(values.get(k, p.nominal)) for k, p in self.parameters.items()}
+        return self._direct(full)
+
+    @property
+    def nominal(self):
+        """The object at every parameter's nominal value (by substitution)."""
+        return self.sample({})
+
+    # -- arithmetic -------------------------------------------------------------------------
+    def __add__(self, other):
+        return parallel(self, other)
+
+    def __radd__(self, other):
+        return parallel(other, self)
+
+    def __neg__(self):
+        return _scale_out(self, -1.0)
+
+    def __sub__(self, other):
+        return parallel(self, -as_uncertain(other))
+
+    def __rsub__(self, other):
+        return parallel(other, -self)
+
+    def __mul__(self, other):
+        return _times(self, other)
+
+    def __rmul__(self, other):
+        return _times(other, self)
+
+    def __matmul__(self, other):
+        return series(other, self)
+
+    def __rmatmul__(self, other):
+        return series(self, other)
+
+    def __truediv__(self, other):
+        return _times(self, inv(other))
+
+    def __rtruediv__(self, other):
+        return _times(other, inv(self))
+
+    def __pow__(self, k):
+        if int(k) != k:
+            raise UncertainError(f"power: expected an integer exponent, got {k!r}")
+        k = int(k)
+        if self.shape[0] != self.shape[1]:
+            raise UncertainError(f"power: expected a square object, got {self.shape}")
+        if k == 0:
+            return as_uncertain(np.eye(self.shape[0]))
+        base = self if k > 0 else inv(self)
+        out = base
+        for _ in range(abs(k) - 1):
+            out = _times(out, base)
+        return out
+
+    def __getitem__(self, key):
+        if not isinstance(key, tuple) or len(key) != 2:
+            raise UncertainError("indexing: expected U[rows, cols]")
+        rows = np.arange(self.noutputs)[key[0]]
+        cols = np.arange(self.ninputs)[key[1]]
+        rows, cols = np.atleast_1d(rows), np.atleast_1d(cols)
+        L = np.eye(self.noutputs)[rows]
+        R = np.eye(self.ninputs)[:, cols]
+        return _transform(self, L, R, lambda x, r=rows, c=cols: _index_direct(x, r, c))
+
+
+def _index_direct(x, rows, cols):
+    if isinstance(x, np.ndarray):
+        return x[np.ix_(rows, cols)]
+    return control.ss(x.A, x.B[:, cols], x.C[rows], x.D[np.ix_(rows, cols)])
+
+
+# ---------------------------------------------------------------------------------------------
+# conversion
+
+def _direct_const(value):
+    def f(_v, _x=value):
+        return _x
+    return f
+
+
+def as_uncertain(x):
+    """A number, array, python-control LTI system or :class:`Uncertain` as an :class:`Uncertain`."""
+    if isinstance(x, Uncertain):
+        return x
+    if isinstance(x, control.LTI):
+        if not x.isctime():
+            raise UncertainError("expected a continuous-time system")
+        A, B, C, D = ssdata(x)
+        sys = control.ss(A, B, C, D)
+        f = _direct_const(sys)
+        f.dynamic = True
+        return Uncertain(_SS(A, B, C, D), (), {}, f)
+    if isinstance(x, (Number, np.ndarray, list, tuple)):
+        arr = _static(x)
+        return Uncertain(_SS(np.zeros((0, 0)), np.zeros((0, arr.shape[1])), np.zeros((arr.shape[0], 0)), arr),
+                         (), {}, _direct_const(arr))
+    raise UncertainError(f"expected a number, array, LTI system or uncertain object, got {type(x).__name__}")
+
+
+def _merge_parameters(*objs):
+    out = {}
+    for o in objs:
+        for k, p in o.parameters.items():
+            if k in out and out[k] != p:
+                raise UncertainError(f"parameter {k!r} is declared twice with different ranges or nominals: "
+                                     f"{out[k]} and {p}")
+            out[k] = p
+    return out
+
+
+def _is_dynamic(*objs):
+    return any(not o.is_static for o in objs)
+
+
+# direct (substitution) arithmetic on numpy arrays and python-control systems
+def _dss(x):
+    return x if isinstance(x, control.StateSpace) else control.ss(np.zeros((0, 0)), np.zeros((0, x.shape[1])),
+                                                                   np.zeros((x.shape[0], 0)), x)
+
+
+def _d_add(x, y):
+    if isinstance(x, np.ndarray) and isinstance(y, np.ndarray):
+        return x + y
+    return _dss(x) + _dss(y)
+
+
+def _d_mul(x, y):
+    """x times y (series: y first)."""
+    if isinstance(x, np.ndarray) and isinstance(y, np.ndarray):
+        return x @ y
+    return _dss(x) * _dss(y)
+
+
+def _d_inv(x):
+    if isinstance(x, np.ndarray):
+        if x.shape[0] != x.shape[1] or np.linalg.matrix_rank(x) < x.shape[0]:
+            raise UncertainError(f"inverse: singular matrix at the sampled values:\n{x}")
+        return np.linalg.inv(x)
+    if x.ninputs == 1 and x.noutputs == 1:
+        t = control.tf(x)
+        return control.ss(1 / t)
+    A, B, C, D = ssdata(x)
+    Di = np.linalg.inv(D)
+    return control.ss(A - B @ Di @ C, B @ Di, -Di @ C, Di)
+
+
+# ---------------------------------------------------------------------------------------------
+# the one interconnection primitive
+
+def _connect(parts, G, F, H, direct):
+    """Interconnect ``parts``: their inputs are ``in = F out + G ext``, the new outputs ``H out``.
+
+    ``in`` and ``out`` stack the parts' external inputs and outputs (Delta channels excluded),
+    ``ext`` the new external inputs. The Delta channels of all parts are kept (then merged by
+    name and reduced).
+    """
+    Ms = [p.M for p in parts]
+    nws = [p.nw for p in parts]
+    nus = [p.ninputs for p in parts]
+    nys = [p.noutputs for p in parts]
+    A = _blockdiag(*[m.a for m in Ms])
+    Bw = _blockdiag(*[m.b[:, :k] for m, k in zip(Ms, nws)])
+    Bu = _blockdiag(*[m.b[:, k:] for m, k in zip(Ms, nws)])
+    Cz = _blockdiag(*[m.c[:k] for m, k in zip(Ms, nws)])
+    Cy = _blockdiag(*[m.c[k:] for m, k in zip(Ms, nws)])
+    Dzw = _blockdiag(*[m.d[:k, :k] for m, k in zip(Ms, nws)])
+    Dzu = _blockdiag(*[m.d[:k, k:] for m, k in zip(Ms, nws)])
+    Dyw = _blockdiag(*[m.d[k:, :k] for m, k in zip(Ms, nws)])
+    Dyu = _blockdiag(*[m.d[k:, k:] for m, k in zip(Ms, nws)])
+    nu, ny = sum(nus), sum(nys)
+    F = np.zeros((nu, ny)) if F is None else np.asarray(F, dtype=float)
+    G = np.asarray(G, dtype=float)
+    H = np.asarray(H, dtype=float)
+    E = np.eye(ny) - Dyu @ F
+    if np.linalg.cond(E) > 1e12:
+        raise UncertainError("interconnection is not well posed: I - D F is singular (an algebraic loop "
+                             "with unit gain)")
+    Ei = np.linalg.inv(E)
+    # out = Ei (Cy x + Dyw w + Dyu G v);  in = F out + G v
+    Cy2, Dyw2, Dyv2 = Ei @ Cy, Ei @ Dyw, Ei @ Dyu @ G
+    Cin, Dinw, Dinv = F @ Cy2, F @ Dyw2, F @ Dyv2 + G
+    a = A + Bu @ Cin
+    bw = Bw + Bu @ Dinw
+    bv = Bu @ Dinv
+    cz = Cz + Dzu @ Cin
+    dzw = Dzw + Dzu @ Dinw
+    dzv = Dzu @ Dinv
+    cy, dyw, dyv = H @ Cy2, H @ Dyw2, H @ Dyv2
+    M = _SS(a, np.hstack([bw, bv]), np.vstack([cz, cy]), np.block([[dzw, dzv], [dyw, dyv]]))
+    blocks = tuple(b for p in parts for b in p.blocks)
+    if getattr(direct, "dynamic", None) is None:
+        direct.dynamic = _is_dynamic(*parts)
+    U = Uncertain(M, blocks, _merge_parameters(*parts), direct)
+    return _reduce(_merge_blocks(U))
+
+
+def _dyn(f, dynamic):
+    f.dynamic = dynamic
+    return f
+
+
+def _transform(U, L, R, direct_fn):
+    """L U R for constant L, R (selection, scaling)."""
+    d = _dyn(lambda v: direct_fn(U._direct(v)), not U.is_static)
+    return _connect([U], R, None, L, d)
+
+
+def _scale_out(U, k):
+    L = k * np.eye(U.noutputs)
+    return _transform(U, L, np.eye(U.ninputs), lambda x: _d_mul(np.asarray(L), x) if isinstance(x, np.ndarray)
+                      else _dss(x) * k)
+
+
+def _broadcast_scalar(s, X):
+    """The 1 x 1 ``s`` times matrix-valued ``X``: s I_r (r = min of X's sides) in series."""
+    r = min(X.shape)
+    S = append(*([s] * r)) if r > 1 else s
+    if X.shape[0] <= X.shape[1]:
+        return series(X, S)        # S X: S after X
+    return series(S, X)            # X S
+
+
+def _times(x, y):
+    """x * y: matrix product, y applied first (series); a 1 x 1 factor broadcasts."""
+    X, Y = as_uncertain(x), as_uncertain(y)
+    if X.shape == (1, 1) and Y.shape != (1, 1) and Y.shape[0] != 1:
+        return _broadcast_scalar(X, Y)
+    if Y.shape == (1, 1) and X.shape != (1, 1) and X.shape[1] != 1:
+        return _broadcast_scalar(Y, X)
+    return series(Y, X)
+
+
+def series(first, second):
+    """``second * first``: the output of ``first`` drives ``second`` (python-control's
+    ``series(sys1, sys2)``)."""
+    U1, U2 = as_uncertain(first), as_uncertain(second)
+    if U1.noutputs != U2.ninputs:
+        raise UncertainError(f"series: {U1.noutputs} outputs of the first cannot drive {U2.ninputs} inputs of "
+                             "the second")
+    n1u, n1y, n2y = U1.ninputs, U1.noutputs, U2.noutputs
+    nu, ny = n1u + U2.ninputs, n1y + n2y
+    G = np.zeros((nu, n1u))
+    G[:n1u] = np.eye(n1u)
+    F = np.zeros((nu, ny))
+    F[n1u:, :n1y] = np.eye(n1y)
+    H = np.zeros((n2y, ny))
+    H[:, n1y:] = np.eye(n2y)
+    d = _dyn(lambda v: _d_mul(U2._direct(v), U1._direct(v)), _is_dynamic(U1, U2))
+    return _connect([U1, U2], G, F, H, d)
+
+
+def parallel(x, y):
+    """x + y (same shape; a 1 x 1 static number broadcasts as a multiple of the identity)."""
+    X, Y = as_uncertain(x), as_uncertain(y)
+    if X.shape != Y.shape:
+        if X.shape == (1, 1) and not X.parameters and X.is_static and Y.shape[0] == Y.shape[1]:
+            X = as_uncertain(float(X.M.d[0, 0]) * np.eye(Y.shape[0]))
+        elif Y.shape == (1, 1) and not Y.parameters and Y.is_static and X.shape[0] == X.shape[1]:
+            Y = as_uncertain(float(Y.M.d[0, 0]) * np.eye(X.shape[0]))
+        else:
+            raise UncertainError(f"addition: shapes {X.shape} and {Y.shape} differ")
+    nu, ny = X.ninputs, X.noutputs
+    G = np.vstack([np.eye(nu), np.eye(nu)])
+    H = np.hstack([np.eye(ny), np.eye(ny)])
+    d = _dyn(lambda v: _d_add(X._direct(v), Y._direct(v)), _is_dynamic(X, Y))
+    return _connect([X, Y], G, None, H, d)
+
+
+def append(*objs):
+    """Block-diagonal append (inputs and outputs stacked), like ``control.append``."""
+    Us = [as_uncertain(o) for o in objs]
+    nu, ny = sum(U.ninputs for U in Us), sum(U.noutputs for U in Us)
+
+    def direct(v):
+        xs = [U._direct(v) for U in Us]
+        if all(isinstance(x, np.ndarray) for x in xs):
+            return _blockdiag(*xs)
+        return control.append(*[_dss(x) for x in xs])
+    return _connect(Us, np.eye(nu), None, np.eye(ny), _dyn(direct, _is_dynamic(*Us)))
+
+
+def hstack(objs):
+    """[U1, U2, ...]: outputs summed, inputs stacked."""
+    Us = [as_uncertain(o) for o in objs]
+    ny = {U.noutputs for U in Us}
+    if len(ny) != 1:
+        raise UncertainError(f"hstack: expected equal output counts, got {[U.noutputs for U in Us]}")
+    ny = ny.pop()
+    nu = sum(U.ninputs for U in Us)
+    H = np.hstack([np.eye(ny)] * len(Us))
+
+    def direct(v):
+        xs = [U._direct(v) for U in Us]
+        if all(isinstance(x, np.ndarray) for x in xs):
+            return np.hstack(xs)
+        ss = [_dss(x) for x in xs]
+        return control.ss(_blockdiag(*[s.A for s in ss]), _blockdiag(*[s.B for s in ss]),
+                          np.hstack([s.C for s in ss]), np.hstack([s.D for s in ss]))
+    return _connect(Us, np.eye(nu), None, H, _dyn(direct, _is_dynamic(*Us)))
+
+
+def vstack(objs):
+    """[U1; U2; ...]: inputs shared, outputs stacked."""
+    Us = [as_uncertain(o) for o in objs]
+    nus = {U.ninputs for U in Us}
+    if len(nus) != 1:
+        raise UncertainError(f"vstack: expected equal input counts, got {[U.ninputs for U in Us]}")
+    nu = nus.pop()
+    ny = sum(U.noutputs for U in Us)
+    G = np.vstack([np.eye(nu)] * len(Us))
+
+    def direct(v):
+        xs = [U._direct(v) for U in Us]
+        if all(isinstance(x, np.ndarray) for x in xs):
+            return np.vstack(xs)
+        ss = [_dss(x) for x in xs]
+        return control.ss(_blockdiag(*[s.A for s in ss]), np.vstack([s.B for s in ss]),
+                          _blockdiag(*[s.C for s in ss]), np.vstack([s.D for s in ss]))
+    return _connect(Us, G, None, np.eye(ny), _dyn(direct, _is_dynamic(*Us)))
+
+
+def block(rows):
+    """Block matrix from nested lists of numbers, arrays and uncertain objects, like ``np.block``."""
+    return vstack([hstack(r) for r in rows])
+
+
+def feedback(sys1, sys2=1.0, sign=-1):
+    """Closed loop y = sys1 e, e = u + sign * sys2 y (python-control's ``feedback``)."""
+    U1, U2 = as_uncertain(sys1), as_uncertain(sys2)
+    if U2.shape == (1, 1) and U1.shape[0] == U1.shape[1] and U1.shape != (1, 1) and not U2.parameters \
+            and U2.is_static:
+        U2 = as_uncertain(float(U2.M.d[0, 0]) * np.eye(U1.shape[0]))
+    if (U2.ninputs, U2.noutputs) != (U1.noutputs, U1.ninputs):
+        raise UncertainError(f"feedback: sys2 must be {U1.ninputs}x{U1.noutputs}, got {U2.shape}")
+    n1u, n1y = U1.ninputs, U1.noutputs
+    nu, ny = n1u + U2.ninputs, n1y + U2.noutputs
+    G = np.zeros((nu, n1u))
+    G[:n1u] = np.eye(n1u)
+    F = np.zeros((nu, ny))
+    F[:n1u, n1y:] = sign * np.eye(n1u)
+    F[n1u:, :n1y] = np.eye(n1y)
+    H = np.zeros((n1y, ny))
+    H[:, :n1y] = np.eye(n1y)
+
+    def direct(v):
+        return control.feedback(_dss(U1._direct(v)), _dss(U2._direct(v)), sign=sign)
+    return _connect([U1, U2], G, F, H, _dyn(direct, True))
+
+
+def inv(x):
+    """Inverse of a square uncertain object with an invertible feedthrough.
+
+    Raises
+    ------
+    UncertainError
+        If the object is not square, or its feedthrough at the centre (delta = 0) is singular
+        (the inverse would be improper or undefined).
+    """
+    U = as_uncertain(x)
+    if U.noutputs != U.ninputs:
+        raise UncertainError(f"inverse: expected a square object, got {U.shape}")
+    M, k = U.M, U.nw
+    Dyu = M.d[k:, k:]
+    if np.linalg.cond(Dyu) > 1e12:
+        raise UncertainError("inverse: the feedthrough is singular at the centre of the ranges (a division by an "
+                             "uncertain quantity that is zero there, or a strictly proper system)")
+    Di = np.linalg.inv(Dyu)
+    Bw, Bu, Cz, Cy = M.b[:, :k], M.b[:, k:], M.c[:k], M.c[k:]
+    Dzw, Dzu, Dyw = M.d[:k, :k], M.d[:k, k:], M.d[k:, :k]
+    a = M.a - Bu @ Di @ Cy
+    b = np.hstack([Bw - Bu @ Di @ Dyw, Bu @ Di])
+    c = np.vstack([Cz - Dzu @ Di @ Cy, -Di @ Cy])
+    d = np.block([[Dzw - Dzu @ Di @ Dyw, Dzu @ Di], [-Di @ Dyw, Di]])
+    out = Uncertain(_SS(a, b, c, d), U.blocks, U.parameters,
+                    _dyn(lambda v: _d_inv(U._direct(v)), not U.is_static))
+    _check_well_posed(out)
+    return _reduce(out)
+
+
+def _check_well_posed(U):
+    """An LFT whose I - D_zw Delta is singular somewhere in the unit box is refused (e.g. 1 / a
+    with a range containing 0). Checked at the box's corners and by the real mu upper bound."""
+    k = U.nw
+    if not k:
+        return
+    Dzw = U.M.d[:k, :k]
+    if not np.any(Dzw):
+        return
+    from .mu import mussv                       # local: mu imports nothing from here
+    res = mussv(Dzw.astype(complex), [[-kk, 0] for _, kk in U.blocks], lower=True)
+    if res.lower >= 1 - 1e-12:
+        bad = np.real(np.diag(res.Delta))
+        names = ", ".join(f"{n} = {U.parameters[n].value(bad[i]):.6g}" for n, i in
+                          zip([b[0] for b in U.blocks], np.cumsum([0] + [kk for _, kk in U.blocks])[:-1]))
+        raise UncertainError(f"singular LFT: the expression is undefined inside the parameter ranges (e.g. at "
+                             f"{names}): a division by a quantity whose range contains 0")
+
+
+def uss(A, B=None, C=None, D=None):
+    """An uncertain state space x' = A x + B u, y = C x + D u from uncertain matrices.
+
+    ``uss(N, nstates=n)`` style: pass one uncertain matrix ``N = [[A, B], [C, D]]`` as ``A`` with
+    ``B`` the number of states (an int), so that a parameter shared by A and B is realised once.
+
+    Returns
+    -------
+    Uncertain
+    """
+    if isinstance(B, (int, np.integer)) and C is None and D is None:
+        N, n = as_uncertain(A), int(B)
+    else:
+        A_, B_, C_, D_ = (as_uncertain(x) for x in (A, B, C, D))
+        N, n = block([[A_, B_], [C_, D_]]), A_.noutputs
+    if not N.is_static:
+        raise UncertainError("uss: expected static (uncertain) matrices A, B, C, D")
+    if N.noutputs < n or N.ninputs < n:
+        raise UncertainError(f"uss: N is {N.shape}, too small for {n} states")
+    k = N.nw
+    d = N.M.d
+    # inputs of N: [w; x; u]; outputs [z; x'; y]
+    rz, rx, ry = slice(0, k), slice(k, k + n), slice(k + n, None)
+    cw, cx, cu = slice(0, k), slice(k, k + n), slice(k + n, None)
+    M = _SS(d[rx, cx], np.hstack([d[rx, cw], d[rx, cu]]), np.vstack([d[rz, cx], d[ry, cx]]),
+            np.block([[d[rz, cw], d[rz, cu]], [d[ry, cw], d[ry, cu]]]))
+
+    def direct(v):
+        x = N._direct(v)
+        return control.ss(x[:n, :n], x[:n, n:], x[n:, :n], x[n:, n:])
+    return _reduce(Uncertain(M, N.blocks, N.parameters, _dyn(direct, True)))
+
+
+def utf(num, den):
+    """A SISO transfer function whose coefficients (highest power first) may be uncertain,
+    e.g. ``utf([1.0], [1.0, a, b, 1.0])``.
+
+    Realised in observer canonical form with the coefficients divided by the leading
+    denominator coefficient, then reduced. :meth:`Uncertain.sample` evaluates the coefficients
+    and builds ``control.tf(num, den)``.
+
+    Raises
+    ------
+    UncertainError
+        If the system is improper, a coefficient is not a scalar, or the leading denominator
+        coefficient is zero (at the centre of the ranges).
+    """
+    num0 = [as_uncertain(c) for c in (num if isinstance(num, (list, tuple)) else [num])]
+    den0 = [as_uncertain(c) for c in (den if isinstance(den, (list, tuple)) else [den])]
+    for c in num0 + den0:
+        if c.shape != (1, 1) or not c.is_static:
+            raise UncertainError("utf: expected scalar (uncertain) coefficients")
+    n = len(den0) - 1
+    if len(num0) > len(den0):
+        raise UncertainError(f"utf: improper: numerator degree {len(num0) - 1} > denominator degree {n}")
+    num = [as_uncertain(0.0)] * (len(den0) - len(num0)) + num0
+    lead = den0[0]
+    if not lead.parameters and float(lead.M.d[0, 0]) == 0:
+        raise UncertainError("utf: the leading denominator coefficient is zero")
+    a = [c / lead for c in den0[1:]]
+    b = [c / lead for c in num]
+    b0 = b[0]
+    if n == 0:
+        out = b0
+    else:
+        # observer canonical form: x_k' = -a_k x_1 + x_{k+1} + (b_k - a_k b0) u, y = x_1 + b0 u
+        b0_zero = not b0.parameters and float(b0.M.d[0, 0]) == 0
+        rows = []
+        for k in range(n):
+            shift = np.zeros((1, n - 1))
+            if k + 1 < n:
+                shift[0, k] = 1.0
+            bk = b[k + 1] if b0_zero else b[k + 1] - a[k] * b0
+            rows.append(hstack([-a[k]] + ([shift] if n > 1 else []) + [bk]))
+        rows.append(hstack([np.eye(1, n), b0]))
+        out = uss(vstack(rows), n)
+
+    def direct(v):
+        nn = [float(np.asarray(c._direct(v)).ravel()[0]) for c in num0]
+        dd = [float(np.asarray(c._direct(v)).ravel()[0]) for c in den0]
+        return control.ss(control.tf(nn, dd))
+    return Uncertain(out.M, out.blocks, _merge_parameters(*num0, *den0), _dyn(direct, True))
+
+
+# ---------------------------------------------------------------------------------------------
+# closing Delta numerically; block bookkeeping; reduction
+
+def _close_delta(M, delta, k):
+    """(A, B, C, D) of F_u(M, diag(delta)) (delta a vector of the k Delta-channel values)."""
+    if k == 0:
+        return M.a, M.b, M.c, M.d
+    Dl = np.diag(delta)
+    Dzw, Dzu, Dyw, Dyu = M.d[:k, :k], M.d[:k, k:], M.d[k:, :k], M.d[k:, k:]
+    E = np.eye(k) - Dzw @ Dl
+    if np.linalg.cond(E) > 1e13:
+        raise UncertainError("the LFT is singular at these parameter values (I - D_zw Delta is not invertible)")
+    Q = np.linalg.solve(E, np.hstack([M.c[:k], Dzu]))          # z = Q [x; u]
+    n = M.a.shape[0]
+    Bw, Cy = M.b[:, :k], M.c[k:]
+    a = M.a + Bw @ Dl @ Q[:, :n]
+    b = M.b[:, k:] + Bw @ Dl @ Q[:, n:]
+    c = Cy + Dyw @ Dl @ Q[:, :n]
+    d = Dyu + Dyw @ Dl @ Q[:, n:]
+    return a, b, c, d
+
+
+def _permute_channels(M, perm, k):
+    """Reorder the k Delta channels (inputs w and outputs z alike) by ``perm``."""
+    pin = np.r_[perm, np.arange(k, M.b.shape[1] if M.n else M.d.shape[1])]
+    pout = np.r_[perm, np.arange(k, M.d.shape[0])]
+    return _SS(M.a, M.b[:, pin], M.c[pout], M.d[np.ix_(pout, pin)])
+
+
+def _merge_blocks(U):
+    """Gather the channels of each parameter into one block (order of first appearance)."""
+    names = []
+    for n, _ in U.blocks:
+        if n not in names:
+            names.append(n)
+    if len(names) == len(U.blocks):
+        return U
+    starts = np.cumsum([0] + [k for _, k in U.blocks])
+    perm, blocks = [], []
+    for name in names:
+        idx = [i for i, (n, _) in enumerate(U.blocks) if n == name]
+        ch = np.concatenate([np.arange(starts[i], starts[i + 1]) for i in idx])
+        perm.extend(ch.tolist())
+        blocks.append((name, len(ch)))
+    M = _permute_channels(U.M, np.asarray(perm, dtype=int), U.nw)
+    return Uncertain(M, tuple(blocks), U.parameters, U._direct)
+
+
+def _kalman_keep(Aii, Bi, tol):
+    """Orthonormal basis of the controllable subspace of (Aii, Bi)."""
+    m = Aii.shape[0]
+    if m == 0:
+        return np.zeros((0, 0))
+    scale = max(1.0, np.abs(Aii).max(initial=0.0), np.abs(Bi).max(initial=0.0))
+    if Bi.size == 0 or np.abs(Bi).max() <= tol * scale:
+        return np.zeros((m, 0))
+    Q = np.zeros((m, 0))
+    K = Bi
+    for _ in range(m):
+        # add the new directions of K orthogonal to Q
+        R = K - Q @ (Q.T @ K)
+        U_, s, _ = np.linalg.svd(R, full_matrices=False)
+        r = int(np.sum(s > tol * scale))
+        if r == 0:
+            break
+        Q = np.hstack([Q, U_[:, :r]])
+        Q, _ = np.linalg.qr(Q)
+        if Q.shape[1] >= m:
+            return np.eye(m)
+        K = Aii @ Q[:, -r:]
+    return Q
+
+
+def _reduce(U, tol=REDUCTION_TOL):
+    """Remove the uncontrollable and unobservable parts of each Delta block and of the states
+    (1-D Kalman decompositions with everything else as inputs and outputs). Exact: the removed
+    coordinates never carry a signal (for a well-posed LFT)."""
+    changed = True
+    while changed:
+        changed = False
+        M, n = U.M, U.M.n
+        N = np.block([[M.a, M.b], [M.c, M.d]]) if (n or M.b.size) else M.d
+        # groups: ("states", indices 0..n-1), then each Delta block at n + offset
+        groups = [("states", np.arange(n))] if n else []
+        off = n
+        for name, kk in U.blocks:
+            groups.append((name, np.arange(off, off + kk)))
+            off += kk
+        for gi, (name, idx) in enumerate(groups):
+            if idx.size == 0:
+                continue
+            rest = np.setdiff1d(np.arange(N.shape[0]), idx)
+            rest_c = np.setdiff1d(np.arange(N.shape[1]), idx)
+            Aii = N[np.ix_(idx, idx)]
+            Qc = _kalman_keep(Aii, N[np.ix_(idx, rest_c)], tol)
+            Qo = _kalman_keep(Aii.T, N[np.ix_(rest, idx)].T, tol)
+            for Q, kind in ((Qc, "c"), (Qo, "o")):
+                if Q.shape[1] < idx.size:
+                    # project: channels idx -> Q^T (rows), columns -> Q
+                    Nn = _project(N, idx, Q)
+                    U = _from_system_matrix(U, Nn, gi, Q.shape[1], groups)
+                    changed = True
+                    break
+            if changed:
+                break
+    return U
+
+
+def _project(N, idx, Q):
+    keep_r = np.setdiff1d(np.arange(N.shape[0]), idx)
+    keep_c = np.setdiff1d(np.arange(N.shape[1]), idx)
+    first = idx[0]
+    # new block rows: Q^T N[idx, :], new block cols: N[:, idx] Q
+    rows_before, rows_after = keep_r[keep_r < first], keep_r[keep_r > first]
+    cols_before, cols_after = keep_c[keep_c < first], keep_c[keep_c > first]
+    Nr = np.vstack([N[rows_before], Q.T @ N[idx], N[rows_after]])
+    cb = np.r_[cols_before]
+    ca = np.r_[cols_after]
+    out = np.hstack([Nr[:, cb], Nr[:, idx] @ Q, Nr[:, ca]])
+    return out
+
+
+def _from_system_matrix(U, N, gi, new_size, groups):
+    n = U.M.n
+    sizes = [g[1].size for g in groups]
+    sizes[gi] = new_size
+    has_states = bool(n)
+    n_new = sizes[0] if has_states else 0
+    blocks = []
+    j = 1 if has_states else 0
+    for (name, _), s in zip(U.blocks, sizes[j:]):
+        if s:
+            blocks.append((name, s))
+    params = {b[0]: U.parameters[b[0]] for b in blocks}
+    params = {**params, **{k: v for k, v in U.parameters.items()}}     # keep every declared parameter
+    A = N[:n_new, :n_new]
+    B = N[:n_new, n_new:]
+    C = N[n_new:, :n_new]
+    D = N[n_new:, n_new:]
+    return Uncertain(_SS(A, B, C, D), tuple(blocks), params, U._direct)
