@@ -84,15 +84,15 @@ def test_sb10fd_example_optimal_gamma():
     """Optimal gamma of the SB10FD example data.
 
     Derived value, NOT published (case notes): gamma_opt ~= 10.18. hinfsyn promises the optimum in
-    (gamma_lower, gamma_design], gamma_design at most 1 % above it, and gamma = the achieved norm.
+    (gamma_lower, gamma_design], gamma_design at most 0.2 % above it, and gamma = the achieved norm.
     """
     d = case("hinf_slicot_sb10fd_example")
     P = ss_from(d["inputs"])
     r = hinfsyn(P, 2, 2)
     # the printed 10.18 stands for [10.175, 10.185): the bracket must overlap that interval
-    assert r.gamma_lower < r.gamma <= r.gamma_design <= 1.01 * r.gamma_lower
+    assert r.gamma_lower < r.gamma <= r.gamma_design <= 1.002 * r.gamma_lower
     assert r.gamma_lower < 10.185 and r.gamma_design >= 10.175
-    assert r.gamma <= 1.01 * 10.185                     # within 1 % above the optimum
+    assert r.gamma <= 1.002 * 10.185                    # within 0.2 % above the optimum
     # SLICOT SB10AD's own gamma iteration (a different routine from hinfsyn's SB10FD bisection)
     gamma_ad = slycot.sb10ad(P.nstates, P.ninputs, P.noutputs, 2, 2, 100.0, P.A, P.B, P.C, P.D,
                              job=1, gtol=1e-6)[0]
@@ -103,8 +103,13 @@ def test_sb10fd_example_optimal_gamma():
     assert np.max(np.linalg.eigvals(CL.A).real) < 0
     norm = _swept_peak(CL)
     assert r.gamma == pytest.approx(norm, rel=1e-8)
-    assert _independent_norm(CL) == pytest.approx(norm, rel=1e-4)
-    assert 10.175 <= norm <= 1.01 * 10.185
+    # This near-optimal loop peaks at omega = 0 and has a pole near -6.7e3: python-control's Hamiltonian
+    # bisection (its np.isclose(Re, 0) test on the eigenvalue pair near 0) stops about 5e-4 low, below
+    # sigma-bar(CL(0)) itself (a direct solve), so it is checked only to 1e-3 here, and the sweep
+    # against that DC gain.
+    assert norm >= _sigma_max(CL, 0.0)[0] * (1 - 1e-12)
+    assert _independent_norm(CL) == pytest.approx(norm, rel=1e-3)
+    assert 10.175 <= norm <= 1.002 * 10.185
 
 
 def test_pycontrol_first_order_case():
@@ -125,7 +130,7 @@ def test_closed_loop_norm_equals_gamma_on_rp_problem():
     norm = _swept_peak(CL)
     assert r.gamma == pytest.approx(norm, rel=1e-8)
     assert _independent_norm(CL) == pytest.approx(norm, rel=1e-4)
-    assert r.gamma <= r.gamma_design <= 1.01 * r.gamma_lower
+    assert r.gamma <= r.gamma_design <= 1.002 * r.gamma_lower
 
 
 def test_imaginary_axis_modes_raise():
