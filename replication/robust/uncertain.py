@@ -467,12 +467,14 @@ def _d_inv(x):
 # ---------------------------------------------------------------------------------------------
 # the one interconnection primitive
 
-def _connect(parts, G, F, H, direct):
+def _connect(parts, G, F, H, direct, loop=False):
     """Interconnect ``parts``: their inputs are ``in = F out + G ext``, the new outputs ``H out``.
 
     ``in`` and ``out`` stack the parts' external inputs and outputs (Delta channels excluded),
     ``ext`` the new external inputs. The Delta channels of all parts are kept (then merged by
-    name and reduced).
+    name and reduced). ``loop``: ``F`` closes a loop (feedback), whose I - D_zw Delta may be
+    singular in the box although the parts' are not (series, parallel and stacking keep the
+    parts' D_zw block triangular, so their well-posedness is the parts').
     """
     Ms = [p.M for p in parts]
     nws = [p.nw for p in parts]
@@ -510,8 +512,10 @@ def _connect(parts, G, F, H, direct):
     blocks = tuple(b for p in parts for b in p.blocks)
     if getattr(direct, "dynamic", None) is None:
         direct.dynamic = _is_dynamic(*parts)
-    U = Uncertain(M, blocks, _merge_parameters(*parts), direct)
-    return _reduce(_merge_blocks(U))
+    U = _merge_blocks(Uncertain(M, blocks, _merge_parameters(*parts), direct))
+    if loop:
+        _check_well_posed(U)                # a loop through uncertain feedthroughs may be singular in the box
+    return _reduce(U)
 
 
 def _dyn(f, dynamic):
@@ -664,7 +668,7 @@ def feedback(sys1, sys2=1.0, sign=-1):
 
     def direct(v):
         return control.feedback(_dss(U1._direct(v)), _dss(U2._direct(v)), sign=sign)
-    return _connect([U1, U2], G, F, H, _dyn(direct, True))
+    return _connect([U1, U2], G, F, H, _dyn(direct, True), loop=True)
 
 
 def inv(x):
@@ -699,21 +703,43 @@ def inv(x):
 
 def _check_well_posed(U):
     """An LFT whose I - D_zw Delta is singular somewhere in the unit box is refused (e.g. 1 / a
-    with a range containing 0). Checked at the box's corners and by the real mu upper bound."""
+    with a range containing 0, or an algebraic loop c / (1 - c) with c = 1 in the range).
+
+    Singularity is decided by an explicit perturbation (a certificate): the real mu lower bound
+    of D_zw (power iteration and the real-scalar search of :func:`mussv`'s lower bound, without
+    its upper bound, which is not needed here and costs seconds on repeated scalars) and the
+    box's vertex directions (the largest real eigenvalue of D_zw diag(s), s in {-1, 1}^p).
+    A lower bound >= 1 is a Delta in the box with I - D_zw Delta singular."""
     k = U.nw
     if not k:
         return
     Dzw = U.M.d[:k, :k]
     if not np.any(Dzw):
         return
-    from .mu import mussv                       # local: mu imports nothing from here
-    res = mussv(Dzw.astype(complex), [[-kk, 0] for _, kk in U.blocks], lower=True)
-    if res.lower >= 1 - 1e-12:
-        bad = np.real(np.diag(res.Delta))
-        names = ", ".join(f"{n} = {U.parameters[n].value(bad[i]):.6g}" for n, i in
-                          zip([b[0] for b in U.blocks], np.cumsum([0] + [kk for _, kk in U.blocks])[:-1]))
+    from . import mu_lower                      # local: mu imports nothing from here
+    from .structure import BlockStructure
+    blk = [[-kk, 0] for _, kk in U.blocks]
+    structure = BlockStructure.from_blk(blk)
+    Ms = structure.pad(Dzw.astype(complex)[None])
+    a_, b_ = mu_lower.power_iteration(Ms, structure)
+    D0 = mu_lower.delta_from_vectors(a_, b_, structure)
+    best, best_delta = mu_lower.mixed_lower(Ms[0], D0[0], structure)
+    best_delta = np.real(np.diag(best_delta))
+    p = len(U.blocks)
+    if p <= 12:
+        reps = np.array([kk for _, kk in U.blocks])
+        for signs in np.array(np.meshgrid(*[[-1.0, 1.0]] * p, indexing="ij")).reshape(p, -1).T:
+            d = np.repeat(signs, reps)
+            lam = np.linalg.eigvals(Dzw * d[None, :])
+            lam = lam[(np.abs(lam.imag) <= 1e-12 * max(1.0, np.abs(lam).max())) & (lam.real > 0)].real
+            if lam.size and lam.max() > best:
+                best, best_delta = float(lam.max()), d / lam.max()
+    if best >= 1 - 1e-12:
+        starts = np.cumsum([0] + [kk for _, kk in U.blocks])[:-1]
+        names = ", ".join(f"{n} = {U.parameters[n].value(best_delta[i]):.6g}" for (n, _), i in zip(U.blocks, starts))
         raise UncertainError(f"singular LFT: the expression is undefined inside the parameter ranges (e.g. at "
-                             f"{names}): a division by a quantity whose range contains 0")
+                             f"{names}): a division by a quantity whose range contains 0, or an algebraic loop "
+                             f"that is singular there")
 
 
 def uss(A, B=None, C=None, D=None):
@@ -810,7 +836,9 @@ def _close_delta(M, delta, k):
     Dl = np.diag(delta)
     Dzw, Dzu, Dyw, Dyu = M.d[:k, :k], M.d[:k, k:], M.d[k:, :k], M.d[k:, k:]
     E = np.eye(k) - Dzw @ Dl
-    if np.linalg.cond(E) > 1e13:
+    # relative to 1 + ||D_zw Delta||: cond(E) alone is 1 for any nonzero 1 x 1 E, however small
+    sv = np.linalg.svd(E, compute_uv=False)
+    if not sv[-1] > 1e-13 * max(1.0, np.linalg.norm(Dzw @ Dl, 2)) or sv[0] > 1e13 * sv[-1]:
         raise UncertainError("the LFT is singular at these parameter values (I - D_zw Delta is not invertible)")
     Q = np.linalg.solve(E, np.hstack([M.c[:k], Dzu]))          # z = Q [x; u]
     n = M.a.shape[0]
