@@ -747,16 +747,38 @@ def uss(A, B=None, C=None, D=None):
 
     ``uss(N, nstates=n)`` style: pass one uncertain matrix ``N = [[A, B], [C, D]]`` as ``A`` with
     ``B`` the number of states (an int), so that a parameter shared by A and B is realised once.
+    ``D`` defaults to zeros (a strictly proper system).
 
     Returns
     -------
     Uncertain
+
+    Raises
+    ------
+    UncertainError
+        If a matrix is a system, A is not square, or B, C, D do not fit A and each other.
     """
     if isinstance(B, (int, np.integer)) and C is None and D is None:
         N, n = as_uncertain(A), int(B)
     else:
-        A_, B_, C_, D_ = (as_uncertain(x) for x in (A, B, C, D))
-        N, n = block([[A_, B_], [C_, D_]]), A_.noutputs
+        if B is None or C is None:
+            raise UncertainError("uss: expected uss(A, B, C[, D]) or uss(N, nstates)")
+        A_, B_, C_ = (as_uncertain(x) for x in (A, B, C))
+        for name, X in (("A", A_), ("B", B_), ("C", C_)):
+            if not X.is_static:
+                raise UncertainError(f"uss: expected static (uncertain) matrices A, B, C, D; {name} is a system")
+        if A_.noutputs != A_.ninputs:
+            raise UncertainError(f"uss: A must be square, got {A_.shape}")
+        n = A_.noutputs
+        if B_.noutputs != n:
+            raise UncertainError(f"uss: B must have {n} rows (the states of A), got {B_.shape}")
+        if C_.ninputs != n:
+            raise UncertainError(f"uss: C must have {n} columns (the states of A), got {C_.shape}")
+        D_ = as_uncertain(np.zeros((C_.noutputs, B_.ninputs)) if D is None else D)
+        if D_.shape != (C_.noutputs, B_.ninputs):
+            raise UncertainError(f"uss: D must be {C_.noutputs}x{B_.ninputs} (outputs of C x inputs of B), "
+                                 f"got {D_.shape}")
+        N = block([[A_, B_], [C_, D_]])
     if not N.is_static:
         raise UncertainError("uss: expected static (uncertain) matrices A, B, C, D")
     if N.noutputs < n or N.ninputs < n:
@@ -775,10 +797,21 @@ def uss(A, B=None, C=None, D=None):
     return _reduce(Uncertain(M, N.blocks, N.parameters, _dyn(direct, True)))
 
 
+def _coefficient_list(x):
+    """Coefficients as a list: a list or tuple, a 1-D (or 1 x n) array, or one scalar."""
+    if isinstance(x, (list, tuple)):
+        return list(x)
+    if isinstance(x, np.ndarray) and (x.ndim == 1 or (x.ndim == 2 and x.shape[0] == 1)):
+        return list(x.ravel())
+    return [x]
+
+
 def utf(num, den):
     """A SISO transfer function whose coefficients (highest power first) may be uncertain,
     e.g. ``utf([1.0], [1.0, a, b, 1.0])``.
 
+    ``num`` and ``den`` are lists, tuples or 1-D arrays of numbers and 1 x 1 uncertain objects
+    (a single coefficient may be given alone); leading zeros of the numerator are dropped.
     Realised in observer canonical form with the coefficients divided by the leading
     denominator coefficient, then reduced. :meth:`Uncertain.sample` evaluates the coefficients
     and builds ``control.tf(num, den)``.
@@ -789,11 +822,14 @@ def utf(num, den):
         If the system is improper, a coefficient is not a scalar, or the leading denominator
         coefficient is zero (at the centre of the ranges).
     """
-    num0 = [as_uncertain(c) for c in (num if isinstance(num, (list, tuple)) else [num])]
-    den0 = [as_uncertain(c) for c in (den if isinstance(den, (list, tuple)) else [den])]
+    num0 = [as_uncertain(c) for c in _coefficient_list(num)]
+    den0 = [as_uncertain(c) for c in _coefficient_list(den)]
     for c in num0 + den0:
         if c.shape != (1, 1) or not c.is_static:
             raise UncertainError("utf: expected scalar (uncertain) coefficients")
+    # leading zeros of the numerator do not raise its degree (control.tf([0, 1, 1], [1, 1]) is proper)
+    while len(num0) > 1 and not num0[0].parameters and float(num0[0].M.d[0, 0]) == 0:
+        num0 = num0[1:]
     n = len(den0) - 1
     if len(num0) > len(den0):
         raise UncertainError(f"utf: improper: numerator degree {len(num0) - 1} > denominator degree {n}")
