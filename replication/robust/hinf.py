@@ -13,7 +13,6 @@ from dataclasses import dataclass
 import control
 import numpy as np
 import scipy.linalg
-import scipy.optimize
 import slycot
 from slycot.exceptions import SlycotArithmeticError
 
@@ -337,7 +336,7 @@ def _closed_loop_norm(CL, moved):
     plateau). The norm is then the largest gain by :func:`_gains` over AB13DD's peak frequencies on CL
     and on its balanced realization (:func:`_balanced`), omega = 0 and a log grid through the plateau
     of each shifted mode (from 1e-2 |Re| of the original mode to 1e3 |Re| of the shifted one, around
-    its imaginary part), refined by a bounded scalar search between the neighbours of the best point.
+    its imaginary part), refined by two rounds of a linear grid between the neighbours of the best point.
     """
     norm, f1 = hinfnorm(CL)
     if not moved or not np.isfinite(norm):
@@ -349,40 +348,36 @@ def _closed_loop_norm(CL, moved):
         w += [abs(old.imag) + d, np.abs(abs(old.imag) - d)]
     w = np.unique(np.concatenate(w))
     g = _gains(CL, w)
-    k = int(np.argmax(g))
-    lo, hi = w[max(k - 1, 0)], w[min(k + 1, w.size - 1)]
-    if hi > lo:
-        res = scipy.optimize.minimize_scalar(lambda x: -_gains(CL, x)[0], bounds=(lo, hi), method="bounded",
-                                             options={"xatol": 1e-10 * max(w[k], 1e-12)})
-        return max(float(g[k]), -float(res.fun))
-    return float(g[k])
+    best = float(g.max())
+    for _ in range(2):                      # two rounds of 24 points between the best point's neighbours
+        k = int(np.argmax(g))
+        lo, hi = w[max(k - 1, 0)], w[min(k + 1, w.size - 1)]
+        if not hi > lo:
+            break
+        w = np.linspace(lo, hi, 24)
+        g = _gains(CL, w)
+        best = max(best, float(g.max()))
+    return best
 
 
 def _verify(P, K, nmeas, ncon, moved):
-    """The best controller for ``P`` as given from SB10FD's K designed on the (shifted) plant.
+    """The controller for ``P`` as given from SB10FD's K designed on the (shifted) plant.
 
-    Candidates: K with its copies of the shifted modes moved back (:func:`_unshift`), and K as designed.
-    A candidate counts when F_L(P, K) is stable (:func:`replication.robust.lti.is_stable`, strict); its
-    norm is :func:`_closed_loop_norm` of F_L(P, K).
+    The candidate is K with its copies of the shifted modes moved back (:func:`_unshift`), or K as
+    designed when it holds no such copy (K as designed, with the copies at the shifted places, is off
+    on the original plant by about the ratio of the shifts at omega = 0). It counts when F_L(P, K) is
+    stable (:func:`replication.robust.lti.is_stable`, strict); its norm is :func:`_closed_loop_norm`.
 
     Returns
     -------
     (K, CL, norm)
-        The stable candidate of smallest norm on P with CL = F_L(P, K), or (None, None, inf).
+        The candidate with CL = F_L(P, K), or (None, None, inf) when that is not stable.
     """
-    candidates = [K]
-    if moved:
-        Ku = _unshift(K, moved)
-        candidates = [Ku, K] if Ku is not K else [K]
-    best = (None, None, np.inf)
-    for Kc in candidates:
-        CL = lft_lower(P, Kc, nmeas, ncon)
-        if not is_stable(CL):
-            continue
-        norm = _closed_loop_norm(CL, moved)
-        if norm < best[2]:
-            best = (Kc, CL, norm)
-    return best
+    Kc = _unshift(K, moved) if moved else K
+    CL = lft_lower(P, Kc, nmeas, ncon)
+    if not is_stable(CL):
+        return None, None, np.inf
+    return Kc, CL, _closed_loop_norm(CL, moved)
 
 
 def hinfsyn(P, nmeas, ncon, gamma=None, gamma_max=1e6, rtol=1e-4, margin=2e-4, assumption_tol=1e-9,
