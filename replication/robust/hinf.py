@@ -414,6 +414,14 @@ def hinfsyn(P, nmeas, ncon, gamma=None, gamma_max=1e6, rtol=1e-4, margin=2e-4, a
     the A3 / A4 pencils on the axis to rounding that is not such a weight mode (e.g. an undamped plant
     zero).
 
+    Limits of the shift. Moving the controller's copies back is what makes the design carry over to
+    the original plant; it needs the controller to hold the weight's pole, as in feedback designs
+    (S/KS, S/T, disturbance weights). When the optimal closed loop cancels the weight's pole by a zero
+    instead (e.g. open-loop model matching, y = w), no controller verifies within 0.2 % and
+    RuntimeError is raised rather than an unverified gamma reported. A repeated near-axis weight pole
+    whose computed eigenvalues rounding splits by more than ``axis_tol`` (a Jordan block in a badly
+    scaled realization) is not recognised as one cluster; SB10FD is then tried on it as it is.
+
     Parameters
     ----------
     P : control.StateSpace
@@ -421,8 +429,9 @@ def hinfsyn(P, nmeas, ncon, gamma=None, gamma_max=1e6, rtol=1e-4, margin=2e-4, a
     nmeas, ncon : int
         Number of measurements y (P's last outputs) and controls u (P's last inputs).
     gamma : float, optional
-        Design at this gamma (a suboptimal controller) instead of searching;
-        raises if it is infeasible or does not verify on the original plant.
+        Design at this gamma (a suboptimal controller) instead of searching; with shifted modes,
+        at this gamma or at most 0.2 % below it, until the norm on the original plant is at most
+        gamma. Raises if it is infeasible or does not verify on the original plant.
     gamma_max : float
         Largest gamma tried; a problem infeasible there raises.
     rtol : float
