@@ -36,10 +36,13 @@ class RobstabResult:
         (lower, upper): the system is stable for every parameter within ``lower`` times its
         declared half-range of the centre (certified by the mu upper bound), and a parameter
         set ``upper`` times the half-range away puts a pole on or right of the axis
-        (confirmed by substitution; inf when none was found up to ``search_limit``).
+        (confirmed by substitution; inf when none was found up to ``search_limit``). (0, 0)
+        when the system is unstable at the centre; (0, inf) when only the LFT's realisation
+        is (a mode the substituted expression cancels).
     frequency : float
         Frequency [rad/s] of the pole that the destabilising perturbation puts on the axis
-        (|Im p|; NaN when none was found).
+        (|Im p|; inf when the pole leaves through infinity instead, where the LFT becomes
+        ill-posed, e.g. a leading coefficient reaching 0; NaN when none was found).
     peak_frequency : float
         Where the mu upper bound peaks [rad/s] (0 and inf possible).
     destabilizing : dict
@@ -162,6 +165,16 @@ def _search(U, t_max, seeds, n_vertices=256, seed=0, n_refine=2):
     return best_t, (None if best_d is None else best_t * best_d)
 
 
+def _through_infinity(M, k, blocks, d, tol=1e-6):
+    """True when I - D_zw Delta is (nearly) singular at the per-block deltas ``d``: the LFT becomes
+    ill-posed there, and a pole leaves through infinity instead of crossing the axis at a finite
+    frequency (e.g. a leading coefficient b s^2 + s + 1 reaching b = 0)."""
+    vec = np.concatenate([np.full(kk, di) for (_, kk), di in zip(blocks, d)])
+    G = M.d[:k, :k] * vec[None, :]
+    sv = np.linalg.svd(np.eye(k) - G, compute_uv=False)
+    return bool(sv[-1] <= tol * max(1.0, np.linalg.norm(G, 2)))
+
+
 def _confirm(U, delta_vec):
     """Substitute the perturbation into the original expression: (values, max Re, |Im| of that
     pole, confirmed) where confirmed means a pole on or right of the axis."""
@@ -229,10 +242,19 @@ def robstab(usys, omega=None, *, search_limit=10.0, rtol=1e-6, n_starts=2, n_ver
     A = M.a
     pol0 = np.linalg.eigvals(A) if A.size else np.zeros(0)
     if stability_class(pol0) != "stable":
-        values, mx, fr, _ = _confirm(U, np.zeros(len(names)))
-        rep = (f"The system is not stable at the centre of the parameter ranges (max Re of its poles "
-               f"{mx:.4g}): the robust-stability margin is 0.")
-        return RobstabResult((0.0, 0.0), fr, np.nan, values, mx, np.inf, tuple(blocks), 0, rep)
+        values, mx, fr, ok = _confirm(U, np.zeros(len(names)))
+        if ok:
+            rep = (f"The system is not stable at the centre of the parameter ranges (max Re of its poles "
+                   f"{mx:.4g}): the robust-stability margin is 0.")
+            return RobstabResult((0.0, 0.0), fr, np.nan, values, mx, np.inf, tuple(blocks), 0, rep)
+        # the LFT's realisation is unstable at the centre but the substitution is not (a mode the
+        # substituted expression cancels): no certificate, and no confirmed upper bound
+        mx0 = float(pol0.real.max())
+        rep = (f"The LFT realisation is not stable at the centre of the parameter ranges (max Re of its poles "
+               f"{mx0:.4g}), but the substituted system is (max Re {mx:.4g}): a mode that the substitution "
+               f"cancels. No margin is certified and no destabilising perturbation is confirmed: the margin is "
+               f"in [0, inf].")
+        return RobstabResult((0.0, np.inf), np.nan, np.nan, {}, np.nan, np.inf, tuple(blocks), 0, rep)
     # upper bound: search, then confirm by substitution
     seeds = []
     t_hi, dvec = _search(U, search_limit, seeds, n_vertices=n_vertices, seed=seed)
@@ -242,6 +264,8 @@ def robstab(usys, omega=None, *, search_limit=10.0, rtol=1e-6, n_starts=2, n_ver
             values, mx, fr, ok = _confirm(U, dvec * bump)
             if ok:
                 upper, destab, mxr, crit = float(t_hi * bump), values, mx, fr
+                if _through_infinity(M, k, blocks, dvec * bump):
+                    crit = np.inf
                 break
     # lower bound: mu upper bound of M_11, each repetition an independent real scalar
     from control import ss
@@ -258,7 +282,12 @@ def robstab(usys, omega=None, *, search_limit=10.0, rtol=1e-6, n_starts=2, n_ver
     where = "omega = 0" if pk.frequency == 0 else ("omega -> inf" if np.isinf(pk.frequency)
                                                     else f"{pk.frequency:.6g} rad/s")
     reps = ", ".join(f"{n} x{kk}" for n, kk in blocks)
-    if np.isfinite(upper):
+    if np.isfinite(upper) and np.isinf(crit):
+        pert = ", ".join(f"{n} = {v:.6g}" for n, v in destab.items())
+        up_txt = (f"at a perturbation of {upper:.4g} times the ranges ({pert}) a pole leaves through infinity "
+                  f"(the LFT becomes ill-posed; the substituted system has a pole at Re {mxr:+.3g}, confirmed by "
+                  f"substitution), so the margin is at most {upper:.4g}")
+    elif np.isfinite(upper):
         pert = ", ".join(f"{n} = {v:.6g}" for n, v in destab.items())
         up_txt = (f"a perturbation of {upper:.4g} times the ranges ({pert}) puts a pole at "
                   f"{mxr:+.3g} {'+-' if crit > 0 else ''}{'%.6g' % crit + 'j' if crit > 0 else ''} "
