@@ -13,6 +13,7 @@ readings:
   controller_order: [exact, rounded]
   n12: [eq28, standard]
   delta_structure: [full, diagonal]
+  uncertainty_model: [cover, real_box]
   uncertainty_weight: [printed, ucover]
 model:
   payload_mass: null        # null: the paper's 0.25 kg
@@ -33,6 +34,9 @@ synthesis:
   max_iter: 6
   n_points: 300
   accuracy_tol: 0.1
+realbox:
+  n_points: 120
+  search_limit: 10.0
 montecarlo:
   n: 200
   chunks: 4

@@ -12,6 +12,7 @@ readings:
   controller_order: [exact, rounded]
   n12: [eq28]
   delta_structure: [full]
+  uncertainty_model: [cover, real_box]
   uncertainty_weight: [printed, ucover]
 grid:
   n_points: 300
@@ -21,6 +22,8 @@ mu_grid:
 synthesis:
   max_iter: 2
   n_points: 120
+realbox:
+  n_points: 40
 montecarlo:
   n: 8
   chunks: 2

@@ -89,6 +89,13 @@ properties:
         items: {enum: [eq28, standard]}
         description: N_12 of Eq. 28 as printed (W_u K S) or standard (W_m K S).
         default: [eq28, standard]
+      uncertainty_model:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [cover, real_box]}
+        description: Eq. 37's uncertainty as the complex disc of W_m (Eq. 38) and the point perturbation of Fig. 7, or as the real box of beta, eta, omega-bar (robstab).
+        default: [cover, real_box]
       uncertainty_weight:
         type: array
         minItems: 1
@@ -231,6 +238,17 @@ properties:
       seed: {type: integer, minimum: 0, description: Seed of the draws., default: 2026}
       horizon: {type: number, exclusiveMinimum: 0, description: "Simulated time of each drawn plant's step, s.", default: 20.0}
       n_steps: {type: integer, minimum: 10, maximum: 1000000, description: Time samples of that step., default: 1001}
+  realbox:
+    type: object
+    additionalProperties: false
+    description: Robust stability and performance over the real box of Eq. 37 (reading uncertainty_model real_box).
+    default: {}
+    properties:
+      n_points: {type: integer, minimum: 10, maximum: 100000, description: "Log-spaced starting frequencies of each mu peak search (then refined).", default: 120}
+      w_min: {type: number, exclusiveMinimum: 0, description: Lowest starting frequency, rad/s., default: 0.01}
+      w_max: {type: number, exclusiveMinimum: 0, description: Highest starting frequency, rad/s., default: 10000.0}
+      search_limit: {type: number, exclusiveMinimum: 0, maximum: 1000, description: "Largest perturbation, in units of the box, the destabilising search tries.", default: 10.0}
+      n_starts: {type: integer, minimum: 1, maximum: 50, description: Local maxima of each starting sweep that are refined., default: 2}
   time_response:
     type: object
     additionalProperties: false

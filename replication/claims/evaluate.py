@@ -40,6 +40,34 @@ def _row(entry, reading_axes, comparison, evidence):
             "note": entry.missing or entry.note or "", **axes}
 
 
+def merge_extensions(quantities, extends):
+    """Add the rows of extension stages to the stages whose claims they evaluate.
+
+    Parameters
+    ----------
+    quantities : dict
+        Stage name -> quantities DataFrame.
+    extends : dict
+        Extension stage -> the stages it adds rows to (:data:`replication.stages.EXTENDS`): a row
+        goes to a target when the target's table has its quantity.
+
+    Returns
+    -------
+    dict
+        A new mapping; the input tables are not modified.
+    """
+    out = dict(quantities)
+    for src, targets in extends.items():
+        if src not in quantities:
+            continue
+        extra = quantities[src]
+        for t in targets:
+            if t in out:
+                add = extra[extra["quantity"].isin(set(out[t]["quantity"]))]
+                out[t] = pd.concat([out[t], add], ignore_index=True)
+    return out
+
+
 def evaluate_claims(registry, quantities, rel_tol=DEFAULT_REL_TOL):
     """Compare every non-input registry entry with the replicated quantities.
 

@@ -135,6 +135,19 @@ AXES = {
         "scalar per input.",
         {"full": "Delta a full complex 2 x 2 block", "diagonal": "Delta = diag(delta_1, delta_2), complex"},
         "RS and RP mu"),
+    "uncertainty_model": Axis(
+        "uncertainty_model", "Eq. 37 is a box of six real parameters (beta_i, eta_i, omega-bar_i within +-25 %), but "
+        "the paper analyses it through the complex disc of W_m (Eq. 38), which does not cover the box (eq38.bounds), and "
+        "one point of it (Fig. 7). Does Eq. 44 keep the closed loop stable over the box itself?",
+        {"cover": "the disc |Delta| <= 1 weighted by W_m (Eq. 38) for RS and RP, the point beta = 1.2 beta-bar, "
+                  "eta = 0.8 eta-bar for Fig. 7, as printed",
+         "real_box": "the six parameters as real uncertain parameters on the box of Eq. 37 (replication.robust.ureal, "
+                     "G(s) of Eq. 41 as an LFT); RS is 1 / the robust-stability margin of robstab (a mixed-mu upper "
+                     "bound certifies the lower end, a destabilising parameter set confirmed by substitution the upper "
+                     "end), Fig. 7's claim becomes 'some plant in the box is unstable with Eq. 40', RP a mixed mu with "
+                     "the performance block full complex (at least NP); undetermined where the bounds straddle 1. The "
+                     "consistent arm has no beta, eta: not determinable there"},
+        "RS, RP and the all-achieved claim of Fig. 10, the margin of Sec. 4.3 and Fig. 7's claim"),
     "uncertainty_weight": Axis(
         "uncertainty_weight", "Eq. 38 is said to bound the relative errors of the 64 plants (Fig. 6); it does not "
         "(see eq38.bounds). Does our own synthesis change with a weight that does?",

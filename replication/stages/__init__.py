@@ -7,7 +7,11 @@ of :data:`replication.tables.QUANTITY_COLUMNS`, which the claims stage reads.
 
 #: Stages that exist. A registry entry naming another stage is `pending`.
 AVAILABLE = ("modal", "plants", "uncertainty", "controllers", "stability", "rootlocus", "mu",
-             "timeresp", "pid", "synthesis")
+             "timeresp", "pid", "synthesis", "realbox")
+
+#: Stages whose rows evaluate claims of other stages under another reading: ``realbox`` computes
+#: RS, RP, the margin (``mu``) and Fig. 7's claim (``stability``) under ``uncertainty_model: real_box``.
+EXTENDS = {"realbox": ("mu", "stability")}
 
 #: The quantities each stage writes to its ``quantities`` table: the names registry entries may
 #: reference (``replicated.quantity``), checked by ``replicate`` before anything runs and, against
@@ -28,6 +32,7 @@ QUANTITIES = {
                            "tip_perturbed_larger", "tip_vibration_suppressed", "torque_perturbed_larger"}),
     "pid": frozenset({"pid_angle_more_oscillatory", "pid_has_ss_error", "pid_kp", "pid_more_torque",
                       "pid_tip_more_oscillatory"}),
+    "realbox": frozenset({"all_achieved", "eq40_perturbed_stability", "rp_peak", "rs_margin", "rs_peak"}),
     "synthesis": frozenset({"k_order", "reduced_vs_eq40", "reduction_accurate", "synthesis_peak_mu",
                             "ucover_over_eq38_max"}),
 }

@@ -119,8 +119,10 @@ def compute(config, parameters, coefficients, registry=None, ours=None):
                 f"this exceeds 1 on {band_txt} (it is {lim0:.3g} at omega = 0 and {lim[k01]:.3g} at 0.01 rad/s)")
     rows.append(quantity_row("np_rs_jointly_possible", not bands, evidence=limit_ev))
     limit_table = pd.DataFrame({"omega": wl, "lower_bound": lim})
+    cover = "cover" in rd["uncertainty_model"]
     for case in loop_cases(config, parameters, coefficients, registry):
         r, Gl = case.reading, case.plant
+        rc = {**r, "uncertainty_model": "cover"}     # RS, RP, the margin: the disc of W_m (real_box: stage realbox)
         for cname, Kc in others.items():
             per_controller.append(controller_peaks(cname, Kc, Gl, Wm, Wp, Wu, config, r))
         pcl = closed_loop_poles(Gl, Kh)
@@ -129,11 +131,13 @@ def compute(config, parameters, coefficients, registry=None, ours=None):
             ev = f"not nominally stable ({ns}, max Re of the closed loop = {pcl.real.max():.3g}): Eqs. 24-26 fail"
             for q in ("np_peak", "wmt_peak", "ks_peak"):
                 rows.append(quantity_row(q, np.inf, r, evidence=ev))
-            rows.append(quantity_row("rs_margin", 0.0, r, evidence=ev))
+            if not cover:
+                continue
+            rows.append(quantity_row("rs_margin", 0.0, rc, evidence=ev))
             for ds in rd["delta_structure"]:
-                rows.append(quantity_row("rs_peak", np.inf, {**r, "delta_structure": ds}, evidence=ev))
+                rows.append(quantity_row("rs_peak", np.inf, {**rc, "delta_structure": ds}, evidence=ev))
                 for n12 in rd["n12"]:
-                    rr = {**r, "delta_structure": ds, "n12": n12}
+                    rr = {**rc, "delta_structure": ds, "n12": n12}
                     rows.append(quantity_row("rp_peak", np.inf, rr, evidence=ev))
                     rows.append(quantity_row("all_achieved", False, rr, evidence=ev))
             continue
@@ -145,21 +149,22 @@ def compute(config, parameters, coefficients, registry=None, ours=None):
         rows.append(quantity_row("np_peak", npv, r, evidence=(
             f"{norm_evidence(npv, npf, '||W_p S||_inf')}; {limit_ev}")))
         rows.append(quantity_row("wmt_peak", wmv, r, evidence=norm_evidence(wmv, wmf, "||W_m T||_inf")))
-        rows.append(quantity_row("rs_margin", 1.0 / wmv, r, evidence=(
-            f"1 / ||W_m T||_inf; {norm_evidence(wmv, wmf, '||W_m T||_inf')}")))
         rows.append(quantity_row("ks_peak", ksv, r, evidence=norm_evidence(ksv, ksf, "||K-hat S||_inf")))
+        cover_rows = rows if cover else []       # the curves are computed either way
+        cover_rows.append(quantity_row("rs_margin", 1.0 / wmv, rc, evidence=(
+            f"1 / ||W_m T||_inf; {norm_evidence(wmv, wmf, '||W_m T||_inf')}")))
         for ds in rd["delta_structure"]:
             pk = exact_peaks(Gl, Kh, Wm, Wp, Wu, omega, DELTA_BLK[ds], list(rd["n12"]), norms=norms)
             rs = pk["rs"]
-            rows.append(quantity_row("rs_peak", rs.upper, {**r, "delta_structure": ds}, evidence=(
+            cover_rows.append(quantity_row("rs_peak", rs.upper, {**rc, "delta_structure": ds}, evidence=(
                 rs.describe(f"mu of N_11 = W_m T_1 ({ds} Delta): upper bound"))))
             for n12 in rd["n12"]:
                 rp = pk["rp"][n12]
-                rr = {**r, "delta_structure": ds, "n12": n12}
-                rows.append(quantity_row("rp_peak", rp.upper, rr, evidence=(
+                rr = {**rc, "delta_structure": ds, "n12": n12}
+                cover_rows.append(quantity_row("rp_peak", rp.upper, rr, evidence=(
                     rp.describe(f"mu of N ({ds} Delta, N_12 {n12}): upper bound"))))
                 ok = bool(npv < 1 and rs.upper < 1 and rp.upper < 1)
-                rows.append(quantity_row("all_achieved", ok, rr, evidence=(
+                cover_rows.append(quantity_row("all_achieved", ok, rr, evidence=(
                     f"NP {npv:.3g}, RS {rs.upper:.3g}, RP {rp.upper:.3g} (all must be < 1; exact peaks); "
                     f"{limit_ev}")))
                 if is_base and ds == rd["delta_structure"][0] and n12 == rd["n12"][0]:

@@ -33,20 +33,24 @@ def compute(config, parameters, coefficients, registry=None):
     rows, pole_rows = [], []
     pk = np.linalg.eigvals(control.ss(Kh).A)
     rows.append(quantity_row("K_hat_stability", stability_class(pk), evidence=_ev(pk)))
+    cover = "cover" in config.readings["uncertainty_model"]
     for case in loop_cases(config, parameters, coefficients, registry):
         r, Gl = case.reading, case.plant
+        rc = {**r, "uncertainty_model": "cover"}      # Fig. 7's point perturbation (real_box: stage realbox)
         for cname, K in Ks.items():
             for pname, P in (("nominal", Gl), ("perturbed", case.perturbed)):
                 if P is None:
                     if cname == "eq40":
-                        rows.append(quantity_row("eq40_perturbed_stability", UNDEFINED, r, evidence=NO_PERTURBATION))
+                        if cover:
+                            rows.append(quantity_row("eq40_perturbed_stability", UNDEFINED, rc,
+                                                     evidence=NO_PERTURBATION))
                     continue
                 p = closed_loop_poles(P, K)
                 for q in p:
                     pole_rows.append({**axis_values(r), "controller": cname, "plant": pname,
                                       "real": q.real, "imag": q.imag})
-                if cname == "eq40" and pname == "perturbed":
-                    rows.append(quantity_row("eq40_perturbed_stability", stability_class(p), r, evidence=_ev(p)))
+                if cname == "eq40" and pname == "perturbed" and cover:
+                    rows.append(quantity_row("eq40_perturbed_stability", stability_class(p), rc, evidence=_ev(p)))
                 if cname == "eq40" and pname == "nominal":
                     rows.append(quantity_row("eq40_nominal_stability", stability_class(p), r, evidence=_ev(p)))
         maps = closed_loop_maps(Gl, Kh)

@@ -82,6 +82,28 @@ rule mu:
         "../scripts/mu.py"
 
 
+rule realbox:
+    """RS, the margin, RP of Eq. 44 and Fig. 7's claim over the real box of Eq. 37 (robstab)."""
+    input:
+        parameters="results/plants/parameters.csv",
+        coefficients="results/modal/coefficients.csv",
+        code=code_inputs("realbox"),
+    output:
+        quantities="results/realbox/quantities.csv",
+        margins="results/realbox/margins.csv",
+    params:
+        readings=config["readings"],
+        model=config["model"],
+        weights=config["weights"],
+        realbox=config["realbox"],
+    log:
+        "results/logs/realbox.log",
+    benchmark:
+        "results/benchmarks/realbox.tsv"
+    script:
+        "../scripts/realbox.py"
+
+
 rule timeresp:
     """Angle, tip deflection and torque after a 35 degree step (Figs. 7, 11, 12, 14)."""
     input:

@@ -1,0 +1,182 @@
+"""Stage ``realbox``: the claims of Fig. 10, Sec. 4.3 and Fig. 7 under ``uncertainty_model:
+real_box``: the box of Eq. 37 as six real uncertain parameters, analysed by ``robstab``.
+
+For every loop case of the printed arm, G(s) of Eq. 41 (or the single-torque arm of Eqs. 9, 13)
+is built with beta_i, eta_i, omega-bar_i as :func:`replication.robust.ureal` on the box
+(:mod:`replication.model.uncertain_plant`) and closed with Eq. 44 (RS, the margin, RP, the
+all-achieved claim) and Eq. 40 (Fig. 7's claim, read as "some plant of the box is unstable with
+Eq. 40"). The rows go to the claims of the ``mu`` and ``stability`` stages
+(:data:`replication.stages.EXTENDS`).
+
+Each value is certified or not determined:
+
+- ``rs_peak`` = 1 / margin: the mixed-mu upper bound (certified) when it is below 1; the
+  reciprocal of a substitution-confirmed destabilising perturbation (a certified lower bound of
+  the real mu) when that is at most 1; undefined when the bounds straddle 1.
+- ``rs_margin``: the margin's certified lower end when the bounds agree to 1 %, else undefined
+  with both ends in the evidence (the claim is a printed value, 5).
+- ``rp_peak``: the robust-performance mu (the box and a full complex performance block on
+  W_p S) is at least NP = ||W_p S||_inf and at least the RS mu; a certified value >= 1 from either
+  is reported as such, else the mixed-mu upper bound of the performance problem.
+"""
+
+import control
+import numpy as np
+import pandas as pd
+
+from ..analysis.interconnection import diagonal_weight
+from ..analysis.loops import SUM
+from ..claims.compare import UNDEFINED
+from ..model.uncertain_plant import uncertain_physical, uncertain_plant
+from ..robust import hinfnorm
+from ..robust.peak import mu_peak
+from ..robust.robstab import robstab
+from ..robust.uncertain import as_uncertain, feedback
+from ..tables import quantities_frame, quantity_row
+from . import paper
+from .chain import arm_geometry, loop_cases, published_controllers, weights
+from ..settings import settings
+
+MARGIN_COLUMNS = ["controller", "loop", "plant_parameters", "damping", "arm_model", "margin_lower", "margin_upper",
+                  "mu_upper", "peak_frequency", "crossing_frequency", "max_real_pole", "destabilizing", "repetitions"]
+
+CONSISTENT = ("the box of Eq. 37 is of beta_i, eta_i (Eqs. 31-34), which the consistent arm does not have "
+              "(no diagonal-plus-rank-one form, see the readings text): not determinable on it")
+
+
+def uncertain_loop(loop, nominal, box, J_tot=None, phi_tip=None):
+    """The 2 x 2 uncertain plant a controller sees under a loop reading (printed arm).
+
+    Returns
+    -------
+    replication.robust.Uncertain
+    """
+    if loop == "literal":
+        return uncertain_plant(nominal, box)
+    if loop == "modal":
+        return uncertain_plant(nominal, box) * SUM
+    if loop == "physical":
+        return uncertain_physical(nominal, box, J_tot, phi_tip) * np.ones((1, 2))
+    raise ValueError(f"loop: expected literal, physical or modal, got {loop!r}")
+
+
+def closed_loop(Gu, K):
+    """S = (I + G K)^-1 as an uncertain system: its poles are the loop's."""
+    return feedback(as_uncertain(np.eye(Gu.noutputs)), Gu * K)
+
+
+def _ends(res):
+    lo, hi = res.margin
+    return f"margin in [{lo:.4g}, {hi:.4g}] of the box"
+
+
+def rs_value(res):
+    """(rs_peak, evidence) from a :class:`RobstabResult` (see the module docstring)."""
+    lo, hi = res.margin
+    if hi == 0:
+        return np.inf, res.report
+    if lo > 1:
+        return 1.0 / lo, f"real mu upper bound {1 / lo:.4g} < 1 (certified). " + res.report
+    if hi <= 1:
+        return 1.0 / hi, (f"real mu >= {1 / hi:.4g} (a destabilising parameter set inside the box, confirmed "
+                          f"by substitution). " + res.report)
+    return UNDEFINED, f"not determinable: the bounds straddle 1 ({_ends(res)}). " + res.report
+
+
+def margin_value(res):
+    """(rs_margin, evidence): the certified margin when its bounds agree to 1 %, else undefined."""
+    lo, hi = res.margin
+    if hi == 0:
+        return 0.0, res.report
+    if np.isfinite(hi) and hi <= lo * 1.01:
+        return lo, f"certified to 1 % ({_ends(res)}). " + res.report
+    return UNDEFINED, f"not determinable: {_ends(res)}, wider than 1 %. " + res.report
+
+
+def rp_value(Gu, K, Wp, np_value, rs_res, omega, n_starts):
+    """(rp_peak, evidence): RP mu over the box with a full complex performance block on W_p S."""
+    if np_value >= 1:
+        return np_value, (f"RP mu >= ||W_p S||_inf = {np_value:.6g} >= 1 (the performance block alone; "
+                          "certified, the mixed mu of the box is not needed)")
+    rs_val, _ = rs_value(rs_res)
+    if rs_val is not UNDEFINED and rs_val >= 1:
+        return rs_val, f"RP mu >= RS mu = {rs_val:.4g} >= 1 (certified)"
+    n = Gu.noutputs
+    WpS = as_uncertain(diagonal_weight(Wp, n)) * closed_loop(Gu, K)
+    M, _ = WpS.lft()
+    k = WpS.nw
+    blk = [[-1, 0]] * k + [[n, n]]
+    pk = mu_peak(M, blk, omega=omega, n_starts=n_starts, lower=True)
+    if pk.upper < 1:
+        return pk.upper, pk.describe("RP mu over the real box (each repetition an independent real scalar, "
+                                     "performance block full complex): upper bound")
+    if pk.lower >= 1:
+        return pk.lower, pk.describe("RP mu over the real box: lower bound >= 1 at the peak;")
+    return UNDEFINED, "not determinable: " + pk.describe("RP mu over the real box: bounds straddle 1;")
+
+
+def compute(config, parameters, coefficients, registry=None):
+    """Tables of the realbox stage: ``quantities`` (rows under ``uncertainty_model: real_box``) and
+    ``margins`` (one robstab result per controller and loop case)."""
+    config = settings(config)
+    rd = config.readings
+    rows, margins = [], []
+    if "real_box" not in rd["uncertainty_model"]:
+        return {"quantities": quantities_frame(rows), "margins": pd.DataFrame(columns=MARGIN_COLUMNS)}
+    rb = config.realbox
+    omega = np.logspace(np.log10(rb["w_min"]), np.log10(rb["w_max"]), int(rb["n_points"]))
+    box = paper.uncertainty_box(config, registry)
+    Ks = published_controllers(registry)
+    _, Wp, _ = weights(config, registry)
+    for case in loop_cases(config, parameters, coefficients, registry):
+        r = {**case.reading, "uncertainty_model": "real_box"}
+        if case.parameters is None:
+            for q in ("rs_peak", "rs_margin", "rp_peak", "all_achieved", "eq40_perturbed_stability"):
+                rows.append(quantity_row(q, UNDEFINED, r, evidence=CONSISTENT))
+            continue
+        J, phi = arm_geometry(case.reading, coefficients, registry)
+        Gu = uncertain_loop(case.loop, case.parameters, box, J, phi)
+        res = {}
+        for name in ("eq44", "eq40"):
+            res[name] = robstab(closed_loop(Gu, Ks[name]), omega=omega, search_limit=rb["search_limit"],
+                                n_starts=rb["n_starts"])
+            lo, hi = res[name].margin
+            margins.append({"controller": name, "loop": case.loop, "plant_parameters": r["plant_parameters"],
+                            "damping": r["damping"], "arm_model": r["arm_model"], "margin_lower": lo,
+                            "margin_upper": hi, "mu_upper": res[name].mu_upper,
+                            "peak_frequency": res[name].peak_frequency,
+                            "crossing_frequency": res[name].frequency,
+                            "max_real_pole": res[name].max_real_pole,
+                            "destabilizing": "; ".join(f"{k}={v:.6g}" for k, v in res[name].destabilizing.items()),
+                            "repetitions": "; ".join(f"{k} x{v}" for k, v in res[name].structure)})
+        # Fig. 7 under the real box: is some plant of the box unstable with Eq. 40?
+        r40 = res["eq40"]
+        lo, hi = r40.margin
+        fig7 = "unstable" if hi <= 1 else ("stable" if lo > 1 else UNDEFINED)
+        rows.append(quantity_row("eq40_perturbed_stability", fig7, r, evidence=r40.report))
+        r44 = res["eq44"]
+        rs, rs_ev = rs_value(r44)
+        rows.append(quantity_row("rs_peak", rs, r, evidence=rs_ev))
+        mg, mg_ev = margin_value(r44)
+        rows.append(quantity_row("rs_margin", mg, r, evidence=mg_ev))
+        npv = np.inf if r44.margin[1] == 0 else _np_peak(Gu, Ks["eq44"], Wp)
+        rp, rp_ev = (np.inf, r44.report) if r44.margin[1] == 0 else rp_value(Gu, Ks["eq44"], Wp, npv, r44, omega,
+                                                                              rb["n_starts"])
+        rows.append(quantity_row("rp_peak", rp, r, evidence=rp_ev))
+        vals = [npv, rs, rp]
+        if any(v is UNDEFINED for v in vals) and not any(v is not UNDEFINED and v >= 1 for v in vals):
+            rows.append(quantity_row("all_achieved", UNDEFINED, r, evidence=(
+                f"not determinable: NP {npv:.3g}, RS {rs}, RP {rp}")))
+        else:
+            ok = all(v is not UNDEFINED and v < 1 for v in vals)
+            rows.append(quantity_row("all_achieved", ok, r, evidence=(
+                f"NP {npv:.3g}, RS {rs if rs is UNDEFINED else f'{rs:.3g}'}, RP "
+                f"{rp if rp is UNDEFINED else f'{rp:.3g}'} over the real box (all must be < 1)")))
+    return {"quantities": quantities_frame(rows), "margins": pd.DataFrame(margins, columns=MARGIN_COLUMNS)}
+
+
+def _np_peak(Gu, K, Wp):
+    """||W_p S||_inf of the nominal loop (centre of the box), AB13DD."""
+    n = Gu.noutputs
+    S = control.feedback(control.ss([], [], [], np.eye(n)), Gu.nominal * K)
+    return hinfnorm(diagonal_weight(Wp, n) * S)[0]
