@@ -168,11 +168,15 @@ def _search(U, t_max, seeds, n_vertices=256, seed=0, n_refine=2):
 def _through_infinity(M, k, blocks, d, tol=1e-6):
     """True when I - D_zw Delta is (nearly) singular at the per-block deltas ``d``: the LFT becomes
     ill-posed there, and a pole leaves through infinity instead of crossing the axis at a finite
-    frequency (e.g. a leading coefficient b s^2 + s + 1 reaching b = 0)."""
+    frequency (e.g. a leading coefficient b s^2 + s + 1 reaching b = 0).
+
+    Decided by the eigenvalues of D_zw Delta (an eigenvalue within ``tol`` of 1), which do not
+    depend on how the Delta channels are scaled (Delta commutes with diagonal scalings); the
+    smallest singular value of I - D_zw Delta does (on the paper's closed loop, 3e-4 against
+    ||D_zw Delta|| = 6e3 at a crossing at 2.9 rad/s)."""
     vec = np.concatenate([np.full(kk, di) for (_, kk), di in zip(blocks, d)])
-    G = M.d[:k, :k] * vec[None, :]
-    sv = np.linalg.svd(np.eye(k) - G, compute_uv=False)
-    return bool(sv[-1] <= tol * max(1.0, np.linalg.norm(G, 2)))
+    lam = np.linalg.eigvals(M.d[:k, :k] * vec[None, :])
+    return bool(np.min(np.abs(1.0 - lam)) <= tol)
 
 
 def _confirm(U, delta_vec):
