@@ -549,13 +549,14 @@ def hinfsyn(P, nmeas, ncon, gamma=None, gamma_max=1e6, rtol=1e-4, margin=2e-4, a
     # The verified-norm step: design at hi (the search's own controller there), and step up only
     # until the closed loop on the original plant verifies: near the optimum SB10FD's controller can
     # miss its gamma by a hair, and the controller of a shifted design has a norm on the original plant
-    # slightly above its design gamma (so the best controller so far verifies against each step).
+    # slightly above its design gamma (so the best controller so far verifies against each step, and
+    # a step it already verifies at needs no new design).
     ceiling = (1 + OPTIMALITY) * (lo if lo > 0 else hi)
     gamma_design = hi
     found = at_hi
     best = (None, None, np.inf)
     while True:
-        if found is None:
+        if found is None and not best[2] <= gamma_design * (1 + VERIFY_RTOL):
             found = _attempt(Ps, nmeas, ncon, gamma_design, dims)
             calls += 1
         if found is not None:
