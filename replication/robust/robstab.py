@@ -21,7 +21,7 @@ from itertools import product
 import numpy as np
 import scipy.optimize
 
-from .lti import STABILITY_TOL, ssdata, stability_class
+from .lti import STABILITY_TOL, freqresp, invariant_zeros, ssdata, stability_class
 from .peak import mu_peak
 from .uncertain import UncertainError, _close_delta, as_uncertain
 
@@ -165,6 +165,58 @@ def _search(U, t_max, seeds, n_vertices=256, seed=0, n_refine=2):
     return best_t, (None if best_d is None else best_t * best_d)
 
 
+def _scalar_real_mu_sup(M11, tol=1e-6):
+    """sup over omega of the real mu of a 1 x 1 M11(j omega) = m, and where: |m| where m is real,
+    0 elsewhere. A frequency sweep cannot find it (real mu of a scalar is nonzero only at isolated
+    frequencies, and SLICOT AB13MD returns 0 once |Im m| > 1e-12 |m|, which rounding reaches near
+    a lightly damped pole), so the frequencies where m is real are computed: omega = 0, omega ->
+    inf (m = D) and the imaginary-axis zeros of m(s) - m(-s) = c (sI - A)^-1 b + c (sI + A)^-1 b."""
+    A, B, C, D = ssdata(M11)
+    d = float(abs(D[0, 0]))
+    best, where = d, (np.inf if d > 0 else 0.0)
+    cands = [0.0]
+    n = A.shape[0]
+    if n:
+        A2 = np.block([[A, np.zeros((n, n))], [np.zeros((n, n)), -A]])
+        z = invariant_zeros(A2, np.vstack([B, B]), np.hstack([C, C]), np.zeros((1, 1)))
+        z = z[np.abs(z.real) <= 1e-6 * np.maximum(1.0, np.abs(z))]
+        cands += sorted(set(np.abs(z.imag).tolist()))
+    m = freqresp(M11, np.asarray(cands))[0, 0]
+    for w, mm in zip(cands, m):
+        if np.isfinite(mm) and abs(mm.imag) <= tol * abs(mm) and abs(mm) > best:
+            best, where = float(abs(mm)), float(w)
+    return best, where
+
+
+def _strict_crossing(M, k, blocks, direction, t0, iters=60):
+    """The search stops where the abscissa reaches -STABILITY_TOL, slightly inside the margin: by
+    1e-9 / (d abscissa / dt), which is 2e-6 relative on a lightly damped system (a certified lower
+    bound then exceeded this 'upper bound'). Move t up along ``direction`` to where the abscissa of
+    the LFT is >= 0 itself (within 7 % of t0), so that the upper bound is one.
+
+    Returns (t, t * direction); (t0, t0 * direction) when no such t is found."""
+    def g(t):
+        return _abscissa(M, k, blocks, t * direction)
+
+    if g(t0) >= 0:
+        return t0, t0 * direction
+    lo = t0
+    for j in range(16):
+        hi = t0 * (1 + 1e-9 * 4.0 ** j)
+        if g(hi) >= 0:
+            for _ in range(iters):
+                mid = 0.5 * (lo + hi)
+                if g(mid) >= 0:
+                    hi = mid
+                else:
+                    lo = mid
+                if hi - lo <= 1e-13 * hi:
+                    break
+            return hi, hi * direction
+        lo = hi
+    return t0, t0 * direction
+
+
 def _through_infinity(M, k, blocks, d, tol=1e-6):
     """True when I - D_zw Delta is (nearly) singular at the per-block deltas ``d``: the LFT becomes
     ill-posed there, and a pole leaves through infinity instead of crossing the axis at a finite
@@ -262,6 +314,8 @@ def robstab(usys, omega=None, *, search_limit=10.0, rtol=1e-6, n_starts=2, n_ver
     # upper bound: search, then confirm by substitution
     seeds = []
     t_hi, dvec = _search(U, search_limit, seeds, n_vertices=n_vertices, seed=seed)
+    if dvec is not None:
+        t_hi, dvec = _strict_crossing(M, k, blocks, dvec / t_hi, t_hi)
     upper, destab, mxr, crit = np.inf, {}, np.nan, np.nan
     if dvec is not None:
         for bump in (1.0, 1 + 1e-9, 1 + 1e-7, 1 + 1e-5):
@@ -277,14 +331,17 @@ def robstab(usys, omega=None, *, search_limit=10.0, rtol=1e-6, n_starts=2, n_ver
     blk = [[-1, 0]] * k
     extra = [crit] if np.isfinite(crit) and crit > 0 else []
     pk = mu_peak(M11, blk, omega=omega, frequencies=extra, rtol=rtol, n_starts=n_starts, lower=False)
-    mu_up = float(pk.upper)
+    mu_up, peak_w = float(pk.upper), float(pk.frequency)
+    if k == 1:
+        mu1, w1 = _scalar_real_mu_sup(M11)
+        if mu1 > mu_up:
+            mu_up, peak_w = mu1, w1
     lower = np.inf if mu_up <= 0 else 1.0 / mu_up
     if lower > upper * (1 + 1e-6):
         raise RuntimeError(f"robstab: a perturbation of size {upper:.6g} (confirmed by substitution) lies inside "
                            f"the certified margin {lower:.6g}; this is a bug")
     lower = min(lower, upper)
-    where = "omega = 0" if pk.frequency == 0 else ("omega -> inf" if np.isinf(pk.frequency)
-                                                    else f"{pk.frequency:.6g} rad/s")
+    where = "omega = 0" if peak_w == 0 else ("omega -> inf" if np.isinf(peak_w) else f"{peak_w:.6g} rad/s")
     reps = ", ".join(f"{n} x{kk}" for n, kk in blocks)
     if np.isfinite(upper) and np.isinf(crit):
         pert = ", ".join(f"{n} = {v:.6g}" for n, v in destab.items())
@@ -305,5 +362,5 @@ def robstab(usys, omega=None, *, search_limit=10.0, rtol=1e-6, n_starts=2, n_ver
            f"the mixed-mu upper bound of the {k} uncertainty channels ({reps}; repetitions bounded as independent "
            f"real scalars) peaks at {mu_up:.4g} at {where} (refined peak search, {pk.evaluations} frequencies), so "
            f"every parameter set within {lower:.4g} times the ranges is stable; {up_txt}. The system is {verdict}.")
-    return RobstabResult((float(lower), float(upper)), float(crit), float(pk.frequency), destab, float(mxr), mu_up,
+    return RobstabResult((float(lower), float(upper)), float(crit), peak_w, destab, float(mxr), mu_up,
                          tuple(blocks), int(pk.evaluations), rep)

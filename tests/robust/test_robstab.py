@@ -74,6 +74,18 @@ CASES = {
         build=lambda p: utf([1.0], [1.0, 2.0 * p["z"] * p["w"], p["w"] ** 2]),
         poly=lambda v: [1.0, 2 * v["z"] * v["w"], v["w"] ** 2], margin=2.0 / 3.0, frequency="w",
         reps={"w": 2, "z": 1}, destab={"z": 0.0}, tight=0.85, peak=None),
+    # a lightly damped mode: 2 z in [1e-5, 5e-5] reaches 0 at k = 1.5, poles +-j. Real mu of the one
+    # channel is nonzero only at omega = 1 (where M11 is real), which no frequency grid hits
+    "s2 + 2 z s + 1 (light damping, one channel)": dict(
+        params={"z": (1.5e-5, 0.5e-5, 2.5e-5)}, build=lambda p: utf([1.0], [1.0, 2.0 * p["z"], 1.0]),
+        poly=lambda v: [1.0, 2 * v["z"], 1.0], margin=1.5, frequency=1.0, reps={"z": 1},
+        destab={"z": 0.0}, tight=0.99, peak=1.0),
+    # a nominal off the centre of its range: the margin is measured from the centre 1.9 (h = 1.1), so
+    # a^2 > 1 fails at a = 1, k = 0.9 / 1.1 (from the nominal 1.2 it would be 0.2 / 1.1)
+    "s3 + a s2 + a s + 1 (nominal off centre)": dict(
+        params={"a": (1.2, 0.8, 3.0)}, build=lambda p: utf([1.0], [1.0, p["a"], p["a"], 1.0]),
+        poly=lambda v: [1.0, v["a"], v["a"], 1.0], margin=0.9 / 1.1, frequency=1.0, reps={"a": 1},
+        destab={"a": 1.0}, tight=0.99, peak=1.0),
 }
 
 
@@ -279,6 +291,56 @@ def test_margin_against_a_dense_grid(seed, n_params, m):
         assert np.max(np.abs(ev.real)) >= 0
         k = np.argmax(ev.real)
         assert abs(ev[k].imag) == pytest.approx(r.frequency, rel=1e-6, abs=1e-6)
+
+
+def _lightly_damped_system(seed, zeta=1e-3):
+    """Two modes with damping ratio zeta (1-5 and 8-30 rad/s) in random coordinates, and two
+    parameters in [-1, 1] entering A through rank-one terms: margins of 1e-3 to 1e-1."""
+    rng = np.random.default_rng(seed)
+    A0 = np.zeros((4, 4))
+    for i, w in enumerate((rng.uniform(1, 5), rng.uniform(8, 30))):
+        A0[2 * i:2 * i + 2, 2 * i:2 * i + 2] = [[0.0, 1.0], [-w * w, -2 * zeta * w]]
+    T = rng.standard_normal((4, 4))
+    A0 = T @ A0 @ np.linalg.inv(T)
+    U = [0.3 * rng.standard_normal(4) for _ in range(2)]
+    V = [0.3 * rng.standard_normal(4) for _ in range(2)]
+    ranges = {"a": (-1.0, 1.0), "b": (-1.0, 1.0)}
+    Au = as_uncertain(A0)
+    for i, nm in enumerate("ab"):
+        Au = Au + U[i][:, None] * ureal(nm, 0.0, range=ranges[nm]) * V[i][None, :]
+
+    def A_of(vals):
+        return A0 + sum(vals[..., i, None, None] * np.outer(U[i], V[i]) for i in range(2))
+    return uss(Au, np.ones((4, 1)), np.ones((1, 4)), 0.0), A_of, ranges, "ab"
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_lightly_damped_margin_against_a_dense_grid(seed):
+    """Margins far below 1 set by modes with zeta = 1e-3 (the abscissa moves slowly with the
+    parameters, so the axis tolerance of the search matters): lower <= grid margin, and the upper
+    bound on (not inside) the margin."""
+    sysu, A_of, ranges, names = _lightly_damped_system(seed)
+    r = robstab(sysu)
+    lo, hi = r.margin
+    assert np.isfinite(hi)
+    bf, h = _grid_margin(A_of, ranges, names, 3 * hi, 400)
+    assert lo <= bf
+    assert hi <= bf + 1e-12 and hi >= bf - 2 * h * np.sqrt(2), (hi, bf, h)
+    v = np.array([r.destabilizing[nm] for nm in names])
+    assert np.linalg.eigvals(A_of(v)).real.max() >= -1e-12
+
+
+def test_search_limit():
+    """a, b in [2, 4] have the margin 2 (s^3 + a s^2 + b s + 1): a search limited to 1.5 finds no
+    destabilising set; the certificate is unchanged."""
+    a, b = ureal("a", 3.0, range=(2.0, 4.0)), ureal("b", 3.0, range=(2.0, 4.0))
+    r = robstab(utf([1.0], [1.0, a, b, 1.0]), search_limit=1.5)
+    assert r.margin[1] == np.inf and r.destabilizing == {} and np.isnan(r.frequency)
+    assert 1.99 * (1 - 1e-9) <= r.margin[0] <= 2.0
+    assert "no destabilising perturbation was found up to 1.5 times the ranges" in r.report
+    assert r.stable is True
+    r2 = robstab(utf([1.0], [1.0, a, b, 1.0]), omega=np.logspace(-2, 2, 40))
+    assert r2.margin[1] == pytest.approx(2.0, rel=1e-6) and r2.margin[0] <= 2.0
 
 
 # ---------------------------------------------------------------------------------------------
