@@ -31,11 +31,15 @@ from numbers import Number
 
 import control
 import numpy as np
+import scipy.linalg
 
 from .lti import ssdata
 
 #: Relative tolerance of the rank decisions of the LFT reduction.
 REDUCTION_TOL = 1e-11
+#: The LFT reduction balances states and Delta channels first when their balancing scalings
+#: spread by this factor or more (see ``_balance``).
+BALANCE_RATIO = 2.0 ** 10
 
 
 class UncertainError(ValueError):
@@ -493,11 +497,26 @@ def _connect(parts, G, F, H, direct, loop=False):
     F = np.zeros((nu, ny)) if F is None else np.asarray(F, dtype=float)
     G = np.asarray(G, dtype=float)
     H = np.asarray(H, dtype=float)
-    E = np.eye(ny) - Dyu @ F
-    if np.linalg.cond(E) > 1e12:
-        raise UncertainError("interconnection is not well posed: I - D F is singular (an algebraic loop "
-                             "with unit gain)")
-    Ei = np.linalg.inv(E)
+    N = Dyu @ F
+    if not loop:
+        # series and stacking: D F is nilpotent (no signal returns to a part), so (I - D F)^-1 is the
+        # finite sum I + N + N^2 + ..., exact; cond(I - N) says nothing here (it is 1e16 for a series
+        # of gains 1e8, which the old cond test refused as 'an algebraic loop')
+        Ei, P = np.eye(ny), np.eye(ny)
+        for _ in range(len(parts)):
+            P = P @ N
+            if not np.any(P):
+                break
+            Ei = Ei + P
+        else:
+            raise UncertainError("interconnection: expected a connection without loops")   # not reached
+    else:
+        # a loop is singular when D F has an eigenvalue 1 (scale-free, unlike cond(I - D F))
+        lam = np.linalg.eigvals(N) if N.size else np.zeros(0)
+        if lam.size and np.min(np.abs(1.0 - lam)) <= 1e-12 * max(1.0, np.abs(lam).max()):
+            raise UncertainError("interconnection is not well posed: I - D F is singular (an algebraic loop "
+                                 "with unit gain)")
+        Ei = np.linalg.inv(np.eye(ny) - N)
     # out = Ei (Cy x + Dyw w + Dyu G v);  in = F out + G v
     Cy2, Dyw2, Dyv2 = Ei @ Cy, Ei @ Dyw, Ei @ Dyu @ G
     Cin, Dinw, Dinv = F @ Cy2, F @ Dyw2, F @ Dyv2 + G
@@ -872,9 +891,11 @@ def _close_delta(M, delta, k):
     Dl = np.diag(delta)
     Dzw, Dzu, Dyw, Dyu = M.d[:k, :k], M.d[:k, k:], M.d[k:, :k], M.d[k:, k:]
     E = np.eye(k) - Dzw @ Dl
-    # relative to 1 + ||D_zw Delta||: cond(E) alone is 1 for any nonzero 1 x 1 E, however small
-    sv = np.linalg.svd(E, compute_uv=False)
-    if not sv[-1] > 1e-13 * max(1.0, np.linalg.norm(Dzw @ Dl, 2)) or sv[0] > 1e13 * sv[-1]:
+    # singular when D_zw Delta has an eigenvalue 1: invariant to the scaling of the Delta channels,
+    # unlike cond(E) (1 for any nonzero 1 x 1 E, however small; 1e16 for a well-posed LFT whose
+    # channels carry gains 1e9 and 1e-9)
+    lam = np.linalg.eigvals(Dzw @ Dl)
+    if not np.all(np.isfinite(lam)) or np.min(np.abs(1.0 - lam)) <= 1e-13 * max(1.0, np.abs(lam).max()):
         raise UncertainError("the LFT is singular at these parameter values (I - D_zw Delta is not invertible)")
     Q = np.linalg.solve(E, np.hstack([M.c[:k], Dzu]))          # z = Q [x; u]
     n = M.a.shape[0]
@@ -920,6 +941,11 @@ def _kalman_keep(Aii, Bi, tol):
     scale = max(1.0, np.abs(Aii).max(initial=0.0), np.abs(Bi).max(initial=0.0))
     if Bi.size == 0 or np.abs(Bi).max() <= tol * scale:
         return np.zeros((m, 0))
+    # the controllable subspace does not depend on how the inputs are scaled: unit columns, so that a
+    # small input (output, in the dual test) is not lost beside a large one
+    norms = np.linalg.norm(Bi, axis=0)
+    Bi = Bi[:, norms > tol * scale] / norms[norms > tol * scale]
+    scale = max(1.0, np.abs(Aii).max(initial=0.0))
     Q = np.zeros((m, 0))
     K = Bi
     for _ in range(m):
@@ -937,10 +963,44 @@ def _kalman_keep(Aii, Bi, tol):
     return Q
 
 
+def _balance(U):
+    """Diagonal scaling of the states and Delta channels by powers of 2 (exact), balancing the
+    system matrix (SciPy's matrix_balance, the external inputs and outputs summed into one row and
+    column that are not scaled). An exact change of the LFT's coordinates (a diagonal scaling
+    commutes with delta I and with 1/s I), so that the rank decisions of the reduction, relative
+    to the largest entry, do not drop a state of a badly scaled system: a mass-spring with
+    m = 1e-6, k = 1e6 has entries 1e12 and 1 and lost its position state without it.
+
+    Applied only when the scalings spread by :data:`BALANCE_RATIO` or more: a well-scaled
+    realisation is left as it is (robstab's bound splits a repeated parameter into independent
+    scalars in the basis the LFT has, so a rescaled reduction moves that bound, e.g. 1.5 -> 1.11
+    on s^3 + a s^2 + a^2 s + 1, and doubled SLICOT AB13MD's time on the paper's closed loop)."""
+    M, n, k = U.M, U.M.n, U.nw
+    g = n + k
+    if g == 0:
+        return U
+    N = np.block([[M.a, M.b], [M.c, M.d]]) if n else M.d
+    Z = np.zeros((g + 1, g + 1))
+    Z[:g, :g] = np.abs(N[:g, :g])
+    Z[:g, g] = np.abs(N[:g, g:]).sum(axis=1)
+    Z[g, :g] = np.abs(N[g:, :g]).sum(axis=0)
+    if not np.any(Z):
+        return U
+    _, (sc, _) = scipy.linalg.matrix_balance(Z, permute=False, separate=True)
+    sc = sc[:g] / sc[g]
+    if sc.max() / sc.min() < BALANCE_RATIO:
+        return U            # well scaled: keep the realisation (and the bases of its Delta blocks)
+    N = N.copy()
+    N[:g, :] /= sc[:, None]
+    N[:, :g] *= sc[None, :]
+    return Uncertain(_SS(N[:n, :n], N[:n, n:], N[n:, :n], N[n:, n:]), U.blocks, U.parameters, U._direct)
+
+
 def _reduce(U, tol=REDUCTION_TOL):
     """Remove the uncontrollable and unobservable parts of each Delta block and of the states
     (1-D Kalman decompositions with everything else as inputs and outputs). Exact: the removed
     coordinates never carry a signal (for a well-posed LFT)."""
+    U = _balance(U)
     changed = True
     while changed:
         changed = False

@@ -550,3 +550,61 @@ def test_repr_and_shape():
     assert repr(U).startswith("<Uncertain system, 5 states 2x2; parameters: ")
     assert repr(a * b) == "<Uncertain matrix 1x1; parameters: " + ", ".join(
         f"{n} x{k}" for n, k in (a * b).blocks) + ">"
+
+
+# ---------------------------------------------------------------------------------------------
+# badly scaled systems
+
+@pytest.mark.parametrize("e", [2, 6, 9])
+def test_badly_scaled_mass_spring(e):
+    """x'' = -(k / m) x - (c / m) x' + u / m with m = 1e-e, k = 1e+e: entries 1e(2e) beside 1. The
+    LFT must keep both states (its reduction decides ranks relative to the largest entry)."""
+    m = ureal("m", 10.0 ** -e, percent=10)
+    k = ureal("k", 10.0 ** e, percent=10)
+    U = uss(block([[0.0, 1.0], [-k / m, -0.01 / m]]), vstack([0.0, 1 / m]), np.array([[1.0, 0.0]]), 0.0)
+    assert U.nstates == 2
+    w = 10.0 ** e * np.array([0.1, 0.5, 2.0, 10.0])
+    rng = np.random.default_rng(e)
+    for _ in range(4):
+        d = {"m": rng.uniform(-1, 1), "k": rng.uniform(-1, 1)}
+        v = {"m": 10.0 ** -e * (1 + 0.1 * d["m"]), "k": 10.0 ** e * (1 + 0.1 * d["k"])}
+        ref = response(control.tf([1.0], [v["m"], 0.01, v["k"]]), w)
+        assert relerr(response(U.sample(v), w), ref) < 1e-9
+        assert relerr(response(U.evaluate_lft(d), w), ref) < 1e-9
+
+
+@pytest.mark.parametrize("e", [3, 6, 9])
+def test_badly_scaled_parameters(e):
+    """Parameters of size 1e+-e multiplied by 1e-+e: the Delta channels carry gains 1e+-e."""
+    a = ureal("a", 10.0 ** e, percent=10)
+    b = ureal("b", 10.0 ** -e, percent=10)
+    c = ureal("c", 2.0, percent=10)
+    systems = [
+        (utf([1.0], [1.0, a * 10.0 ** -e, b * 10.0 ** e, 1.0]),
+         lambda v: control.tf([1.0], [1.0, v["a"] * 10.0 ** -e, v["b"] * 10.0 ** e, 1.0])),
+        (utf([c], [1.0, a * b, c, a * b]), lambda v: control.tf([v["c"]], [1.0, v["a"] * v["b"], v["c"],
+                                                                            v["a"] * v["b"]])),
+        (feedback(utf([a * 10.0 ** -e], [1.0, 1.0]), b * 10.0 ** e * c),
+         lambda v: control.feedback(control.tf([v["a"] * 10.0 ** -e], [1.0, 1.0]), v["b"] * 10.0 ** e * v["c"])),
+    ]
+    w = np.logspace(-2, 2, 7)
+    rng = np.random.default_rng(e)
+    for U, hand in systems:
+        assert set(U.repetitions) == set(U.parameters)          # no parameter lost by the reduction
+        for _ in range(4):
+            d = {n: rng.uniform(-1, 1) for n in U.parameters}
+            v = {n: {"a": 10.0 ** e, "b": 10.0 ** -e, "c": 2.0}[n] * (1 + 0.1 * d[n]) for n in d}
+            ref = response(hand(v), w)
+            assert relerr(response(U.sample(v), w), ref) < 1e-9
+            assert relerr(response(U.evaluate_lft(d), w), ref) < 1e-9
+
+
+def test_series_of_large_gains_is_not_an_algebraic_loop():
+    """A series connection has no loop, whatever its gains (1e8 * 1e8)."""
+    g = ureal("g", 1e8, percent=10)
+    U = (g * np.ones((2, 1))) * (g * 1.0)
+    assert U.sample({"g": 1.05e8}) == pytest.approx(np.full((2, 1), 1.05e8 ** 2), rel=1e-14)
+    assert U.evaluate_lft({"g": 0.5}) == pytest.approx(np.full((2, 1), 1.05e8 ** 2), rel=1e-12)
+    m = ureal("m", 1e-8, percent=10)
+    k = ureal("k", 1e8, percent=10)
+    assert (k / m).sample({"m": 1e-8, "k": 1e8})[0, 0] == pytest.approx(1e16, rel=1e-14)
