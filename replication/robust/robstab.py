@@ -20,6 +20,7 @@ from itertools import product
 
 import numpy as np
 import scipy.optimize
+from slycot.exceptions import SlycotArithmeticError
 
 from .lti import STABILITY_TOL, freqresp, invariant_zeros, ssdata, stability_class
 from .peak import mu_peak
@@ -330,7 +331,18 @@ def robstab(usys, omega=None, *, search_limit=10.0, rtol=1e-6, n_starts=2, n_ver
     M11 = ss(M.a, M.b[:, :k], M.c[:k], M.d[:k, :k])
     blk = [[-1, 0]] * k
     extra = [crit] if np.isfinite(crit) and crit > 0 else []
-    pk = mu_peak(M11, blk, omega=omega, frequencies=extra, rtol=rtol, n_starts=n_starts, lower=False)
+    how = "repetitions bounded as independent real scalars"
+    try:
+        pk = mu_peak(M11, blk, omega=omega, frequencies=extra, rtol=rtol, n_starts=n_starts, lower=False)
+    except SlycotArithmeticError:
+        # AB13MD fails on rank-one M11 = m 1 1^T with m nearly real (a sum of parameters in one
+        # coefficient, e.g. s^2 + (1.4 + a + b) s + 1), cold or warm, scaled or not; its complex-scalar
+        # mode returns garbage there (1e153). The D/G bound of mussv's method "dg" (certified by its
+        # scalings, exact on rank one) replaces it for the whole sweep: slower, same structure
+        pk = mu_peak(M11, blk, omega=omega, frequencies=extra, rtol=rtol, n_starts=n_starts, lower=False,
+                     method="dg")
+        how = ("repetitions bounded as independent real scalars, by mussv's D/G method because SLICOT AB13MD "
+               "failed on this structure")
     mu_up, peak_w = float(pk.upper), float(pk.frequency)
     if k == 1:
         mu1, w1 = _scalar_real_mu_sup(M11)
@@ -359,8 +371,7 @@ def robstab(usys, omega=None, *, search_limit=10.0, rtol=1e-6, n_starts=2, n_ver
                "not robustly stable over the declared ranges" if upper <= 1 else
                "undecided over the declared ranges (the bounds straddle 1)")
     rep = (f"Robust-stability margin in [{lower:.4g}, {upper:.4g}] times the declared ranges about their centres: "
-           f"the mixed-mu upper bound of the {k} uncertainty channels ({reps}; repetitions bounded as independent "
-           f"real scalars) peaks at {mu_up:.4g} at {where} (refined peak search, {pk.evaluations} frequencies), so "
+           f"the mixed-mu upper bound of the {k} uncertainty channels ({reps}; {how}) peaks at {mu_up:.4g} at {where} (refined peak search, {pk.evaluations} frequencies), so "
            f"every parameter set within {lower:.4g} times the ranges is stable; {up_txt}. The system is {verdict}.")
     return RobstabResult((float(lower), float(upper)), float(crit), peak_w, destab, float(mxr), mu_up,
                          tuple(blocks), int(pk.evaluations), rep)

@@ -86,6 +86,13 @@ CASES = {
         params={"a": (1.2, 0.8, 3.0)}, build=lambda p: utf([1.0], [1.0, p["a"], p["a"], 1.0]),
         poly=lambda v: [1.0, v["a"], v["a"], 1.0], margin=0.9 / 1.1, frequency=1.0, reps={"a": 1},
         destab={"a": 1.0}, tight=0.99, peak=1.0),
+    # a sum of two parameters in one coefficient (M11 = m(s) 1 1^T, rank one, on which SLICOT AB13MD
+    # fails): c = 1.4 + a + b reaches 0 at a = b = 1 - 3.4 * 0.5, k = 3.4, poles +-j
+    "s2 + (1.4 + a + b) s + 1 (rank-one M11)": dict(
+        params={"a": (1.0, 0.5, 1.5), "b": (1.0, 0.5, 1.5)},
+        build=lambda p: utf([1.0], [1.0, 1.4 + p["a"] + p["b"], 1.0]),
+        poly=lambda v: [1.0, 1.4 + v["a"] + v["b"], 1.0], margin=3.4, frequency=1.0, reps={"a": 1, "b": 1},
+        destab={"a": -0.7, "b": -0.7}, tight=0.99, peak=1.0),
 }
 
 
@@ -106,10 +113,10 @@ def test_closed_form_margin(name, results):
     k = case["margin"]
     lo, hi = r.margin
     assert isinstance(r, RobstabResult)
-    # the certificate is a lower bound, the confirmed perturbation an upper bound (to the axis test's
-    # tolerance: the search stops where the abscissa reaches -STABILITY_TOL)
+    # the certificate is a lower bound, the confirmed perturbation an upper bound (to rounding: the
+    # search's crossing is moved out to where the LFT's abscissa is >= 0)
     assert lo <= k * (1 + 1e-12), (lo, k)
-    assert hi >= k * (1 - 1e-7), (hi, k)
+    assert hi >= k * (1 - 1e-10), (hi, k)
     assert hi <= k * (1 + 1e-6), (hi, k)          # the search finds the closed form
     assert lo >= case["tight"] * k, (lo, k)      # and the certificate is not far below it
     assert U.repetitions == case["reps"] and dict(r.structure) == case["reps"]
