@@ -97,6 +97,23 @@ def test_plant_sample_and_lft_equal_plant_ss(zeta):
         assert same_spectrum(ev, np.linalg.eigvals(plant_ss(params_of(v, zeta)).A))
 
 
+def test_three_modes():
+    """n = 3 (uncertain_plant is written for any n): nine parameters, against plant_ss."""
+    p3 = PlantParameters([1.15, 2.68, 4.1], [0.83, -0.45, 0.21], [10.2, 104.1, 290.0], zeta=0.01)
+    Gu = uncertain_plant(p3, 0.2)
+    names = [f"{k}{i + 1}" for k in ("beta", "eta", "omega") for i in range(3)]
+    assert sorted(Gu.parameters) == sorted(names) and Gu.shape == (3, 3) and Gu.nstates == 6
+    x = np.r_[p3.beta, p3.eta, p3.omega]
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        d = rng.uniform(-1, 1, 9)
+        v = dict(zip(names, x + np.abs(x) * 0.2 * d))
+        ref = response(plant_ss(PlantParameters([v[f"beta{i}"] for i in (1, 2, 3)], [v[f"eta{i}"] for i in (1, 2, 3)],
+                                                [v[f"omega{i}"] for i in (1, 2, 3)], zeta=0.01)))
+        assert relerr(response(Gu.sample(v)), ref) < 1e-10
+        assert relerr(response(Gu.evaluate_lft(dict(zip(names, d)))), ref) < 1e-9
+
+
 def test_corner_plants_of_the_box():
     """All 64 corners, labelled by replication.model.plant.corner_plants (its own sign order)."""
     Gu = uncertain_plant(PAPER, BOX)
@@ -148,6 +165,22 @@ def test_bad_box_and_phi_tip():
             uncertain_physical(PAPER, box, J_TOT, PHI_TIP)
     with pytest.raises(ParameterError, match=r"phi_tip: expected 2 values, got 3"):
         uncertain_physical(PAPER, BOX, J_TOT, [1.0, 2.0, 3.0])
+
+
+def test_zero_nominal_and_singular_mass_matrix():
+    zero_eta = dataclasses.replace(PAPER, eta=np.array([0.83, 0.0]))
+    with pytest.raises(ParameterError, match=r"eta2 = 0: the box \(1 -\+ 0.25\) x of Eq. 37 around it has zero width"):
+        uncertain_plant(zero_eta, BOX)
+    with pytest.raises(ParameterError, match=r"eta2 = 0"):
+        uncertain_physical(zero_eta, BOX, J_TOT, PHI_TIP)
+    # det(diag(beta) + 1 eta^T) = beta1 beta2 + eta1 beta2 + eta2 beta1 = 1 - 0.9 at the nominal,
+    # 0.75^2 - 2 * 0.5625 * 0.75 < 0 at a corner: singular inside the box
+    bad = PlantParameters([1.0, 1.0], [-0.45, -0.45], [10.0, 100.0])
+    assert np.linalg.det(bad.matrices()[0]) == pytest.approx(0.1)
+    with pytest.raises(ParameterError, match=r"uncertain_plant: the mass matrix is singular inside the box 0.25.*"
+                                             r"singular LFT"):
+        uncertain_plant(bad, BOX)
+    assert uncertain_plant(bad, 0.02).sample({}).A.shape == (4, 4)          # a small box is fine
 
 
 # ---------------------------------------------------------------------------------------------

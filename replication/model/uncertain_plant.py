@@ -11,7 +11,7 @@ becomes a :func:`replication.robust.ureal` with that range, named ``beta1``, ``e
 import numpy as np
 
 from ..errors import ParameterError
-from ..robust.uncertain import append, as_uncertain, hstack, inv, ureal, uss, vstack
+from ..robust.uncertain import UncertainError, append, as_uncertain, hstack, inv, ureal, uss, vstack
 
 NAMES = ("beta", "eta", "omega")
 
@@ -27,15 +27,28 @@ def box_parameters(nominal, box):
     Raises
     ------
     ParameterError
-        If ``box`` is not in (0, 1).
+        If ``box`` is not in (0, 1), or a nominal value is 0 (its relative box has zero width).
     """
     if not 0 < float(box) < 1:
         raise ParameterError(f"uncertainty box: expected 0 < box < 1, got {box!r}")
     out = {}
     for key in NAMES:
         vals = getattr(nominal, key)
+        for i, v in enumerate(vals):
+            if v == 0:
+                raise ParameterError(f"{key}{i + 1} = 0: the box (1 -+ {float(box):g}) x of Eq. 37 around it has zero "
+                                     "width (a relative box needs a nonzero nominal)")
         out[key] = [ureal(f"{key}{i + 1}", v, percent=100.0 * float(box)) for i, v in enumerate(vals)]
     return out
+
+
+def _inverse_mass(M, box, what):
+    """inv(M) of an uncertain mass matrix, a singular one inside the box as a ParameterError."""
+    try:
+        return inv(M)
+    except UncertainError as err:
+        raise ParameterError(f"{what}: the mass matrix is singular inside the box {float(box):g} of Eq. 37 ({err})") \
+            from err
 
 
 def _mass_stiffness(nominal, p):
@@ -58,13 +71,19 @@ def uncertain_plant(nominal, box):
     Returns
     -------
     replication.robust.Uncertain
+
+    Raises
+    ------
+    ParameterError
+        For a bad box or zero nominal (:func:`box_parameters`), or a mass matrix
+        diag(beta) + 1 eta^T that is singular somewhere in the box.
     """
     n = nominal.n_modes
     p = box_parameters(nominal, box)
     M, C, K = _mass_stiffness(nominal, p)
     Z, I = np.zeros((n, n)), np.eye(n)
     N = vstack([hstack([Z, I, Z]),
-                inv(M) * hstack([-K, -C, as_uncertain(I)]),
+                _inverse_mass(M, box, "uncertain_plant") * hstack([-K, -C, as_uncertain(I)]),
                 hstack([I, Z, Z])])
     return uss(N, 2 * n)
 
@@ -78,6 +97,12 @@ def uncertain_physical(nominal, box, J_tot, phi_tip):
     -------
     replication.robust.Uncertain
         One input (tau), outputs theta and y(l); states [theta, q, theta', q'].
+
+    Raises
+    ------
+    ParameterError
+        For a bad box or zero nominal, ``phi_tip`` of the wrong length, or a mass matrix that is
+        singular somewhere in the box.
     """
     n = nominal.n_modes
     phi = np.atleast_1d(np.asarray(phi_tip, dtype=float))
@@ -101,6 +126,6 @@ def uncertain_physical(nominal, box, J_tot, phi_tip):
     tip = np.r_[0.0, phi, np.zeros(m)][None, :]
     out = np.vstack([np.eye(1, 2 * m), tip])
     N = vstack([hstack([Z, I, np.zeros((m, 1))]),
-                inv(Mm) * hstack([-K, -C, as_uncertain(f)]),
+                _inverse_mass(Mm, box, "uncertain_physical") * hstack([-K, -C, as_uncertain(f)]),
                 hstack([out, np.zeros((2, 1))])])
     return uss(N, 2 * m)

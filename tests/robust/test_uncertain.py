@@ -608,3 +608,19 @@ def test_series_of_large_gains_is_not_an_algebraic_loop():
     m = ureal("m", 1e-8, percent=10)
     k = ureal("k", 1e8, percent=10)
     assert (k / m).sample({"m": 1e-8, "k": 1e8})[0, 0] == pytest.approx(1e16, rel=1e-14)
+
+
+def test_inverse_of_a_mimo_system_is_the_inverse_response():
+    """inv of a 2 x 2 uncertain system with an invertible feedthrough: its frequency response is
+    the matrix inverse of the hand-built system's response at every frequency."""
+    a, b, c = params()
+    P = append(uS(a, b, c), uG(a, b, c)) + block([[2.0, a], [0.5, c + 1.0]])
+    Pi = inv(P)
+    rng = np.random.default_rng(21)
+    for _ in range(4):
+        d = {n: rng.uniform(-1, 1) for n in "abc"}
+        v = {n: float(to_value(n, d[n])) for n in "abc"}
+        hand = control.append(hand_S(v), control.ss(hand_G(v))) + const([[2.0, v["a"]], [0.5, v["c"] + 1.0]])
+        ref = np.moveaxis(np.linalg.inv(np.moveaxis(response(hand), -1, 0)), 0, -1)
+        assert relerr(response(Pi.evaluate_lft(d)), ref) < 1e-9
+        assert relerr(response(Pi.sample(v)), ref) < 1e-9
