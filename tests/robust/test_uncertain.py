@@ -624,3 +624,80 @@ def test_inverse_of_a_mimo_system_is_the_inverse_response():
         ref = np.moveaxis(np.linalg.inv(np.moveaxis(response(hand), -1, 0)), 0, -1)
         assert relerr(response(Pi.evaluate_lft(d)), ref) < 1e-9
         assert relerr(response(Pi.sample(v)), ref) < 1e-9
+
+
+def test_singular_lft_message_names_a_singular_point():
+    """The values in a 'singular LFT' message are a certificate: the expression's denominator
+    vanishes there (closed forms: a / (1 + a b) at a b = -1; S fed back by a with D = c / 2 at
+    c a = 2; 1 / (a^2 - b^2 c) at a^2 = b^2 c)."""
+    import re
+    a, b, c = params()
+    cases = [
+        (lambda: feedback(a, b), lambda v: 1 + v["a"] * v["b"]),
+        (lambda: feedback(uS(a, b, c), a, sign=1), lambda v: 1 - 0.5 * v["c"] * v["a"]),
+        (lambda: 1 / (a * a - b * b * c), lambda v: v["a"] ** 2 - v["b"] ** 2 * v["c"]),
+    ]
+    for build, den in cases:
+        with pytest.raises(UncertainError, match=r"singular LFT") as info:
+            build()
+        vals = {k: float(x) for k, x in re.findall(r"\b([abc]) = ([-+0-9.e]+)", str(info.value))}
+        v = {**NOMINALS, **vals}
+        for n, x in vals.items():
+            assert RANGES[n][0] - 1e-6 <= x <= RANGES[n][1] + 1e-6          # inside the box
+        # (the message prints 6 significant digits)
+        assert abs(den(v)) <= 1e-4 * max(1.0, abs(den(NOMINALS))), (str(info.value), den(v))
+
+
+def test_random_system_expressions():
+    """Random trees of +, -, *, feedback (both signs) and inverses over S, G, the parameters and
+    numbers, against the same tree built with python-control from the numbers. A tree the module
+    refuses must be refused as a singular LFT (a loop or division that vanishes in the box)."""
+    rng = np.random.default_rng(5)
+    a, b, c = params()
+    env = {"a": a, "b": b, "c": c}
+
+    def leaf():
+        ch = rng.integers(4)
+        if ch == 0:
+            return uS(a, b, c), hand_S
+        if ch == 1:
+            return uG(a, b, c), lambda v: control.ss(hand_G(v))
+        if ch == 2:
+            n = "abc"[rng.integers(3)]
+            return env[n], lambda v, n=n: const(v[n])
+        x = float(rng.uniform(0.5, 2.0))
+        return x, lambda v, x=x: const(x)
+
+    def build(depth):
+        if depth == 0 or rng.random() < 0.25:
+            return leaf()
+        op = rng.choice(["+", "-", "*", "fb", "fb+", "inv"])
+        (L, hl), (R, hr) = build(depth - 1), build(depth - 1)
+        if op == "+":
+            return as_uncertain(L) + R, lambda v: hl(v) + hr(v)
+        if op == "-":
+            return as_uncertain(L) - R, lambda v: hl(v) - hr(v)
+        if op == "*":
+            return as_uncertain(L) * R, lambda v: hl(v) * hr(v)
+        if op == "fb":
+            return feedback(L, R), lambda v: control.feedback(hl(v), hr(v))
+        if op == "fb+":
+            return feedback(L, 0.1 * as_uncertain(R), sign=1), lambda v: control.feedback(hl(v), 0.1 * hr(v), sign=1)
+        return inv(3.0 + as_uncertain(L) * L), lambda v: control.ss(1 / control.tf(3.0 + hl(v) * hl(v)))
+
+    done = 0
+    for _ in range(60):
+        try:
+            U, hand = build(3)
+        except UncertainError as err:
+            assert "singular LFT" in str(err)
+            continue
+        U = as_uncertain(U)
+        for _ in range(2):
+            d = {n: float(rng.uniform(-1, 1)) for n in "abc"}
+            v = {n: float(to_value(n, d[n])) for n in "abc"}
+            ref = response(hand({**NOMINALS, **v}))
+            assert relerr(response(U.evaluate_lft({n: d[n] for n in U.parameters})), ref) < 1e-8
+            assert relerr(response(U.sample({n: v[n] for n in U.parameters})), ref) < 1e-8
+        done += 1
+    assert done >= 45
