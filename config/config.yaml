@@ -37,6 +37,8 @@ synthesis:
 realbox:
   n_points: 120
   search_limit: 10.0
+  max_boxes: 16
+  split_max_mu: 2.0
 montecarlo:
   n: 200
   chunks: 4

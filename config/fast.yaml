@@ -23,7 +23,10 @@ synthesis:
   max_iter: 2
   n_points: 120
 realbox:
-  n_points: 40
+  n_points: 30
+  n_starts: 1
+  search_limit: 3.0
+  max_boxes: 0
 montecarlo:
   n: 8
   chunks: 2

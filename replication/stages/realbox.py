@@ -20,6 +20,8 @@ Each value is certified or not determined:
   is reported as such, else the mixed-mu upper bound of the performance problem.
 """
 
+from dataclasses import dataclass
+
 import control
 import numpy as np
 import pandas as pd
@@ -29,6 +31,8 @@ from ..analysis.loops import SUM
 from ..claims.compare import UNDEFINED
 from ..model.uncertain_plant import uncertain_physical, uncertain_plant
 from ..robust import hinfnorm
+from ..robust.boxsplit import certify_box
+from ..robust.lti import stability_class
 from ..robust.peak import mu_peak
 from ..robust.robstab import robstab
 from ..robust.uncertain import as_uncertain, feedback
@@ -70,17 +74,74 @@ def _ends(res):
     return f"margin in [{lo:.4g}, {hi:.4g}] of the box"
 
 
-def rs_value(res):
-    """(rs_peak, evidence) from a :class:`RobstabResult` (see the module docstring)."""
+def rs_value(res, cert=None):
+    """(rs_peak, evidence) from a :class:`RobstabResult` and, optionally, a
+    :class:`replication.robust.boxsplit.BoxCertificate` of the unit box (see the module docstring)."""
     lo, hi = res.margin
     if hi == 0:
         return np.inf, res.report
+    if isinstance(cert, UnstableInside):
+        pert = ", ".join(f"{k} = {v:.6g}" for k, v in cert.values.items())
+        return 1.0 / cert.size, (f"real mu >= {1 / cert.size:.4g}: branch and bound found an unstable plant inside "
+                                 f"the box at {cert.size:.4g} times the ranges ({pert}; confirmed by substitution). "
+                                 + res.report)
+    if cert is not None and cert.certified and cert.k >= 1:
+        return cert.leaf_max, (f"certified stable over the whole box by branch and bound: {cert.leaves} sub-boxes, "
+                               f"each with its re-centred mixed-mu upper bound below 1 (largest {cert.leaf_max:.4g}, "
+                               f"the value shown) and a stable centre. " + res.report)
     if lo > 1:
         return 1.0 / lo, f"real mu upper bound {1 / lo:.4g} < 1 (certified). " + res.report
     if hi <= 1:
         return 1.0 / hi, (f"real mu >= {1 / hi:.4g} (a destabilising parameter set inside the box, confirmed "
                           f"by substitution). " + res.report)
-    return UNDEFINED, f"not determinable: the bounds straddle 1 ({_ends(res)}). " + res.report
+    why = "" if cert is None else (
+        f" Branch and bound: not certified within {cert.boxes} sub-boxes (worst re-centred bound "
+        f"{cert.worst:.4g})." if cert.boxes else cert_note(cert))
+    return UNDEFINED, f"not determinable: the bounds straddle 1 ({_ends(res)}).{why} " + res.report
+
+
+def cert_note(cert):
+    """Why branch and bound was not run."""
+    return f" Branch and bound not attempted: {cert.reason}." if getattr(cert, "reason", "") else ""
+
+
+@dataclass(frozen=True)
+class NotAttempted:
+    """Branch and bound skipped (see :func:`split_box`)."""
+
+    reason: str
+    certified: bool = False
+    boxes: int = 0
+
+
+def split_box(U, res, omega, rb):
+    """Branch and bound of the unit box (:func:`replication.robust.boxsplit.certify_box`) when robstab's
+    bounds straddle 1 and the whole box's mixed-mu bound is at most ``realbox.split_max_mu``."""
+    lo, hi = res.margin
+    if not lo < 1 < hi:
+        return None
+    if int(rb["max_boxes"]) <= 0:
+        return NotAttempted("realbox.max_boxes is 0")
+    if res.mu_upper > float(rb["split_max_mu"]):
+        return NotAttempted(f"the whole box's mixed-mu bound {res.mu_upper:.4g} exceeds realbox.split_max_mu = "
+                            f"{float(rb['split_max_mu']):g}")
+    cert = certify_box(U, 1.0, omega=omega, max_boxes=int(rb["max_boxes"]))
+    if cert.unstable_centre is not None:
+        names = [n for n, _ in U.blocks]
+        values = {n: float(U.parameters[n].value(d)) for n, d in zip(names, cert.unstable_centre)}
+        if stability_class(np.linalg.eigvals(control.ss(U.sample(values)).A)) != "stable":
+            return UnstableInside(values, float(np.abs(cert.unstable_centre).max()), cert.boxes)
+    return cert
+
+
+@dataclass(frozen=True)
+class UnstableInside:
+    """A sub-box centre inside the unit box whose substitution is unstable."""
+
+    values: dict
+    size: float
+    boxes: int
+    certified: bool = False
 
 
 def margin_value(res):
@@ -155,7 +216,8 @@ def compute(config, parameters, coefficients, registry=None):
         fig7 = "unstable" if hi <= 1 else ("stable" if lo > 1 else UNDEFINED)
         rows.append(quantity_row("eq40_perturbed_stability", fig7, r, evidence=r40.report))
         r44 = res["eq44"]
-        rs, rs_ev = rs_value(r44)
+        cert = split_box(closed_loop(Gu, Ks["eq44"]), r44, omega, rb)
+        rs, rs_ev = rs_value(r44, cert)
         rows.append(quantity_row("rs_peak", rs, r, evidence=rs_ev))
         mg, mg_ev = margin_value(r44)
         rows.append(quantity_row("rs_margin", mg, r, evidence=mg_ev))
