@@ -10,9 +10,15 @@ Delta in the box scaled by k only if det(I - M_11(j omega) Delta) = 0 for some o
 is a lower bound of the margin (the supremum located by :func:`replication.robust.mu_peak`,
 which evaluates omega = 0, where real mu is discontinuous, and omega -> inf, the static map
 D_11 of well-posedness). The upper bound is a perturbation found by a search over the box
-(the mu lower bound's perturbation, the box's vertex directions and a local refinement) whose
-substitution into the original expression (:meth:`Uncertain.sample`) has a pole on or right
-of the imaginary axis: an upper bound is never reported unless that substitution confirms it.
+(the box's vertex directions, the coordinate axes and a local refinement of the best, each
+bisected to where the LFT's abscissa is >= 0) whose substitution into the original expression
+(:meth:`Uncertain.sample`) has a pole on or right of the imaginary axis: an upper bound is never
+reported unless that substitution confirms it.
+
+Real mu is discontinuous in omega: with one uncertainty channel it is nonzero only at the
+isolated frequencies where M_11(j omega) is real, which a sweep never hits, so these are
+computed (the imaginary-axis zeros of m(s) - m(-s)). With several channels the supremum is
+that of the refined sweep (grid, pole and AB13DD candidates, the search's crossing frequency).
 """
 
 from dataclasses import dataclass
@@ -284,9 +290,13 @@ def robstab(usys, omega=None, *, search_limit=10.0, rtol=1e-6, n_starts=2, n_ver
     Repeated parameters are bounded as independent scalars, one per repetition (every
     repetition analysed as a separate real delta), by SLICOT AB13MD's mixed-mu upper bound:
     the set of such perturbations contains the repeated ones, so the bound stays certified,
-    and is conservative by the gap that ``margin`` shows. The margin is measured from the
-    centre of each range (where delta = 0); a range not centred on the nominal is scaled about
-    its centre.
+    and is conservative by the gap that ``margin`` shows. That gap depends on the basis the LFT
+    has for each repeated block (any basis is exact for delta I_k, not for independent scalars):
+    on random systems with a parameter repeated 3 times it reached 0.92 against a margin of
+    5.12, which mussv's D/G bound with the repeated structure (method "dg", much slower) gets.
+    Where AB13MD fails (rank-one M_11, e.g. a sum of parameters in one coefficient) the sweep
+    is redone with mussv's D/G method. The margin is measured from the centre of each range
+    (where delta = 0); a range not centred on the nominal is scaled about its centre.
     """
     U = as_uncertain(usys)
     if U.is_static:
