@@ -5,6 +5,7 @@ Frequency data are shaped (outputs, inputs, nfreq). The controller convention is
 SLICOT's: u = K y, closed loop F_L(P, K) (App. A of the paper).
 """
 
+from .boxsplit import BoxCertificate, certify_box
 from .dk import MusynResult, musyn
 from .fitmag import MagnitudeFit, fit_magnitude
 from .hinf import HinfError, HinfResult, hinfsyn
@@ -21,7 +22,7 @@ from .uncertain import (RealParameter, Uncertain, UncertainError, append, feedba
 
 lft = lft_lower
 
-__all__ = ["STABILITY_TOL", "Block", "BlockStructure", "HinfError", "HinfResult", "MagnitudeFit", "MuResult",
+__all__ = ["STABILITY_TOL", "Block", "BlockStructure", "BoxCertificate", "certify_box", "HinfError", "HinfResult", "MagnitudeFit", "MuResult",
            "MuPeak", "MusynResult", "RealParameter", "ReductionResult", "RobstabResult", "UcoverResult", "Uncertain",
            "UncertainError", "append", "feedback", "fit_magnitude", "freqresp", "hinfnorm", "hinfsyn", "hstack",
            "inv", "invariant_zeros", "is_stable", "lft", "lft_lower", "lft_upper", "mu_peak", "musyn", "mussv",

@@ -322,6 +322,13 @@ def robstab(usys, omega=None, *, search_limit=10.0, rtol=1e-6, n_starts=2, n_ver
                f"cancels. No margin is certified and no destabilising perturbation is confirmed: the margin is "
                f"in [0, inf].")
         return RobstabResult((0.0, np.inf), np.nan, np.nan, {}, np.nan, np.inf, tuple(blocks), 0, rep)
+    # the LFT's reduction drops modes no Delta channel reaches (their poles do not depend on the
+    # parameters); the substituted expression keeps them: an unstable one is a margin of 0
+    values, mx, fr, ok = _confirm(U, np.zeros(len(names)))
+    if ok:
+        rep = (f"The system is not stable at the centre of the parameter ranges (max Re of its poles {mx:.4g}, by "
+               "substitution; a mode that no parameter reaches, removed from the LFT): the margin is 0.")
+        return RobstabResult((0.0, 0.0), fr, np.nan, values, mx, np.inf, tuple(blocks), 0, rep)
     # upper bound: search, then confirm by substitution
     seeds = []
     t_hi, dvec = _search(U, search_limit, seeds, n_vertices=n_vertices, seed=seed)
