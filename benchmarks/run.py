@@ -2,6 +2,10 @@
 
     python benchmarks/run.py [workflow] [mu] [musyn] [--repeat N] [--out benchmarks/RESULTS.md]
 
+A run of some of the sections (e.g. ``python benchmarks/run.py musyn``) keeps the other
+sections of an existing RESULTS.json as they were, and the sections it ran say when and at
+which commit they were recorded.
+
 workflow  cold full replication (wall time, peak memory), a no-op rerun (goal: nothing
        reruns, < 3 s) and an incremental run after changing weights.W_u (goal: only its
        dependents rerun); goal for the cold run: < 2 minutes on 2 cores.
@@ -12,7 +16,8 @@ musyn  musyn against dkpy (PyPI) on Skogestad and Postlethwaite's distillation
        column robust-performance problem (Table 8.1; dkpy's own example), two
        full 2x2 blocks, 61 frequencies (goal: >= 5x faster, lower final peak mu).
        Both final controllers are checked by the same independent mu sweep
-       (SLICOT AB13MD on the closed loop).
+       (SLICOT AB13MD on the closed loop). musyn's K-steps call hinfsyn with its own
+       hinf_options (rtol 1e-4, verified-norm step 5e-4), not hinfsyn's defaults.
 
 Needs the benchmark extra: pip install -e '.[bench]'.
 """
@@ -31,7 +36,7 @@ import control
 import numpy as np
 import slycot
 
-from replication.robust import freqresp, lft_lower, musyn, mussv
+from replication.robust import freqresp, hinfsyn, lft_lower, musyn, mussv
 
 HERE = Path(__file__).resolve().parent
 
@@ -153,11 +158,14 @@ def bench_musyn(repeat):
     response_diff = float(np.max(np.abs(H_pc - H_ours)) / np.max(np.abs(H_ours)))
     t_5, r5 = best_of(lambda: ours(5), repeat)
     t_def, rdef = best_of(lambda: ours(12), repeat)
+    # the weight modes hinfsyn shifts for SB10FD on this plant (verified on the plant as given)
+    shifted = [complex(z) for z in hinfsyn(P, 2, 2, rtol=1e-4, margin=5e-4).shifted]
     dk_peak, dk_stable = independent_peak(dk_out[0])
     p5, s5 = independent_peak(r5.K)
     pdef, sdef = independent_peak(rdef.K)
     return {"problem": "Skogestad & Postlethwaite Table 8.1 (dkpy.example_skogestad2006_p325)",
             "frequencies": int(omega.size), "structure": blk,
+            "hinf_options": {"rtol": 1e-4, "margin": 5e-4}, "hinf_shifted": [f"{z.real:.3g}" if z.imag == 0 else f"{z:.3g}" for z in shifted],
             "dkpy": {"settings": "DkIterFixedOrder(HinfSynSlicot, SsvLmiBisection, DScaleFitSlicot), "
                                  "5 iterations, fit order 4",
                      "seconds": t_dk, "reported_mu": float(np.max(dk_out[2])), "independent_peak_mu": dk_peak,
@@ -213,6 +221,19 @@ def bench_workflow(cores=2):
             "incremental_only_dependents": rules_inc <= W_U_DEPENDENTS and not (rules_inc & W_U_INDEPENDENT)}
 
 
+SECTIONS = ("workflow", "mu", "musyn")
+
+
+def recorded_line(results, name):
+    """"Recorded ..." for a section recorded apart from the file's header (a run of some sections)."""
+    m, r = results["machine"], results[name].get("recorded")
+    if not r or (r["date"], r["commit"]) == (m["date"], m["commit"]):
+        return []
+    return [f"Recorded {r['date']} at commit `{r['commit']}` by `python benchmarks/run.py {name}` (this section "
+            f"only, on the header's machine class), OPENBLAS_CORETYPE={r['OPENBLAS_CORETYPE']}; "
+            + ", ".join(f"{k} {v}" for k, v in r["versions"].items()) + ".", ""]
+
+
 def render(results):
     m = results["machine"]
     lines = ["# Benchmark results", "",
@@ -248,13 +269,20 @@ def render(results):
     if "musyn" in results:
         r = results["musyn"]
         d, o5, od = r["dkpy"], r["ours_5_iterations"], r["ours_default"]
-        lines += ["## musyn vs dkpy", "",
+        versions = r.get("recorded", m)["versions"]
+        opts = r.get("hinf_options")
+        k_steps = ([f"musyn's K-steps call hinfsyn with rtol {opts['rtol']:g} and verified-norm step "
+                    f"{opts['margin']:g} (musyn's defaults)"
+                    + (f"; hinfsyn shifts this plant's weight poles at {', '.join(r['hinf_shifted'])} to -1e-5 "
+                       "for SB10FD and verifies each controller on the plant as given" if r.get("hinf_shifted") else "")
+                    + ".", ""] if opts else [])
+        lines += ["## musyn vs dkpy", ""] + recorded_line(results, "musyn") + [
                   f"{r['problem']}, structure {r['structure']}, {r['frequencies']} frequencies. The peak mu "
                   "of each final controller is recomputed by the same independent sweep (SLICOT AB13MD on "
-                  "the closed loop); dkpy's own reported value is shown beside it.", "",
+                  "the closed loop); dkpy's own reported value is shown beside it.", ""] + k_steps + [
                   "| | iterations | seconds | speed-up | peak mu (independent) | reported | K order | stable |",
                   "| --- | ---: | ---: | ---: | ---: | ---: | ---: | --- |",
-                  f"| dkpy {m['versions'].get('dkpy')} ({d['settings']}) | 5 | {d['seconds']:.2f} | 1.0 | "
+                  f"| dkpy {versions.get('dkpy')} ({d['settings']}) | 5 | {d['seconds']:.2f} | 1.0 | "
                   f"{d['independent_peak_mu']:.4f} | {d['reported_mu']:.4f} | {d['controller_order']} | {d['stable']} |",
                   f"| musyn, 5 iterations | 5 | {o5['seconds']:.2f} | {r['speedup_same_iterations']:.1f}x | "
                   f"{o5['independent_peak_mu']:.4f} | {o5['peak_mu']:.4f} | {o5['controller_order']} | {o5['stable']} |",
@@ -273,23 +301,29 @@ def render(results):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("which", nargs="*", help="mu, musyn (default: both)")
+    ap.add_argument("which", nargs="*", help="workflow, mu, musyn (default: all three)")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--out", default=str(HERE / "RESULTS.md"))
     args = ap.parse_args(argv)
-    which = args.which or ["workflow", "mu", "musyn"]
-    unknown = set(which) - {"mu", "musyn", "workflow"}
+    which = args.which or list(SECTIONS)
+    unknown = set(which) - set(SECTIONS)
     if unknown:
         ap.error(f"which: expected mu, musyn or workflow, got {', '.join(sorted(unknown))}")
-    results = {"machine": machine()}
+    now = machine()
+    results = {"machine": now}
+    previous = Path(args.out).with_suffix(".json")
+    if set(which) != set(SECTIONS) and previous.is_file():
+        # keep the sections not run, and the header they were recorded under
+        old = json.loads(previous.read_text())
+        results = {"machine": old["machine"], **{k: old[k] for k in SECTIONS if k in old and k not in which}}
     if "workflow" in which:
-        results["workflow"] = bench_workflow()
+        results["workflow"] = {**bench_workflow(), "recorded": now}
         print(json.dumps(results["workflow"], indent=1))
     if "mu" in which:
-        results["mu"] = bench_mu(args.repeat)
+        results["mu"] = {**bench_mu(args.repeat), "recorded": now}
         print(json.dumps(results["mu"], indent=1))
     if "musyn" in which:
-        results["musyn"] = bench_musyn(args.repeat)
+        results["musyn"] = {**bench_musyn(args.repeat), "recorded": now}
         print(json.dumps({k: v for k, v in results["musyn"].items() if k not in ("ours_5_iterations", "ours_default")}, indent=1, default=str))
     Path(args.out).write_text(render(results))
     Path(args.out).with_suffix(".json").write_text(json.dumps(results, indent=1, default=str))
