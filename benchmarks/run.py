@@ -12,6 +12,8 @@ workflow  cold full replication (wall time, peak memory), a no-op rerun (goal: n
 mu     mussv over 2,000 frequencies of a smooth 6x6 closed loop with two full 3x3
        blocks, against slycot.ab13md called point by point (goal: >= 5x faster,
        same upper bound to 1e-3).
+robstab robstab on the paper's box (Eq. 44 literal loop at three dampings, Eq. 40 modal loop)
+       against a Monte Carlo of 10^4 draws of the same box (benchmarks/robstab.py).
 musyn  musyn against dkpy (PyPI) on Skogestad and Postlethwaite's distillation
        column robust-performance problem (Table 8.1; dkpy's own example), two
        full 2x2 blocks, 61 frequencies (goal: >= 5x faster, lower final peak mu).
@@ -221,7 +223,7 @@ def bench_workflow(cores=2):
             "incremental_only_dependents": rules_inc <= W_U_DEPENDENTS and not (rules_inc & W_U_INDEPENDENT)}
 
 
-SECTIONS = ("workflow", "mu", "musyn")
+SECTIONS = ("workflow", "mu", "musyn", "robstab")
 
 
 def recorded_line(results, name):
@@ -296,19 +298,22 @@ def render(results):
                   f"loop (largest relative difference {d['response_rel_diff']:.1e}) dkpy's bound there is "
                   f"{d['own_mu_at_peak_on_our_response']:.4f} and its peak {d['own_mu_max_on_our_response']:.4f}: "
                   "the LMI bound is that sensitive, so the table compares the independent values.", ""]
+    if "robstab" in results:
+        from robstab import render_robstab
+        lines += [render_robstab(results["robstab"])] + recorded_line(results, "robstab")
     return "\n".join(lines) + "\n"
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("which", nargs="*", help="workflow, mu, musyn (default: all three)")
+    ap.add_argument("which", nargs="*", help="workflow, mu, musyn, robstab (default: all four)")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--out", default=str(HERE / "RESULTS.md"))
     args = ap.parse_args(argv)
     which = args.which or list(SECTIONS)
     unknown = set(which) - set(SECTIONS)
     if unknown:
-        ap.error(f"which: expected mu, musyn or workflow, got {', '.join(sorted(unknown))}")
+        ap.error(f"which: expected mu, musyn, robstab or workflow, got {', '.join(sorted(unknown))}")
     now = machine()
     results = {"machine": now}
     previous = Path(args.out).with_suffix(".json")
@@ -322,6 +327,9 @@ def main(argv=None):
     if "mu" in which:
         results["mu"] = {**bench_mu(args.repeat), "recorded": now}
         print(json.dumps(results["mu"], indent=1))
+    if "robstab" in which:
+        from robstab import bench_robstab
+        results["robstab"] = {**bench_robstab(), "recorded": now}
     if "musyn" in which:
         results["musyn"] = {**bench_musyn(args.repeat), "recorded": now}
         print(json.dumps({k: v for k, v in results["musyn"].items() if k not in ("ours_5_iterations", "ours_default")}, indent=1, default=str))

@@ -118,7 +118,8 @@ def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, 
         Print one line per iteration.
     hinf_options : dict, optional
         Passed to :func:`replication.robust.hinfsyn` (default: gamma bracket
-        rtol 1e-4, design margin 5e-4, so each K-step is within 0.06 % of optimal).
+        rtol 1e-4 and verified-norm step 5e-4: each K-step designs at the bracket's
+        feasible end and steps up by 0.05 % only until its AB13DD norm verifies).
 
     Returns
     -------
