@@ -26,6 +26,8 @@ realbox:
   n_points: 30
   n_starts: 1
   search_limit: 3.0
+  n_vertices: 64
+  n_refine: 0
   max_boxes: 0
 montecarlo:
   n: 8

@@ -249,6 +249,8 @@ properties:
       w_max: {type: number, exclusiveMinimum: 0, description: Highest starting frequency, rad/s., default: 10000.0}
       search_limit: {type: number, exclusiveMinimum: 0, maximum: 1000, description: "Largest perturbation, in units of the box, the destabilising search tries.", default: 10.0}
       n_starts: {type: integer, minimum: 1, maximum: 50, description: Local maxima of each starting sweep that are refined., default: 2}
+      n_vertices: {type: integer, minimum: 0, maximum: 100000, description: "Box vertices the destabilising search tries (all 2^p when 2^p is at most this; else a seeded random subset).", default: 256}
+      n_refine: {type: integer, minimum: 0, maximum: 100, description: "Best search directions refined by a local minimisation of the crossing size (0: none).", default: 2}
       max_boxes: {type: integer, minimum: 0, maximum: 100000, description: "Sub-boxes the branch and bound of the unit box may analyse when robstab's bounds straddle 1 (0: none).", default: 16}
       split_max_mu: {type: number, exclusiveMinimum: 0, description: "Branch and bound only when the whole box's mixed-mu bound is at most this.", default: 2.0}
   time_response:

@@ -330,6 +330,15 @@ def stage_tables(t, config):
                     "difference of our 2nd-order reduction from Eq. 40, and how much the ucover weight exceeds "
                     "Eq. 38; the evidence column says what each rests on.",
                     shown[["quantity", "uncertainty_weight", "value", "text", "evidence"]]))
+    rb = t.get("realbox_margins")
+    if rb is not None and len(rb):
+        out.append(("Robust stability over the real box of Eq. 37 (uncertainty_model: real_box)",
+                    "robstab of Eqs. 40 and 44 per loop and plant reading: the margin in units of the +-25 % box "
+                    "(lower end certified by the mixed-mu bound, upper end a destabilising parameter set confirmed "
+                    "by substitution; 0 = unstable at the centre), where the mu bound peaks, where the "
+                    "destabilising pole crosses, and for Eq. 44 what the branch and bound of the box concluded.",
+                    rb[["controller", "loop", "plant_parameters", "damping", "margin_lower", "margin_upper",
+                        "peak_frequency", "crossing_frequency", "destabilizing", "box_split"]]))
     pg = t["pid_gains"]
     if len(pg):
         cols = [c for c in ("plant_parameters", "damping", "design", "kp", "ki", "kd", "N", "itae", "peak_torque",

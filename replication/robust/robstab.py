@@ -252,7 +252,7 @@ def _confirm(U, delta_vec):
     return values, float(poles.real[i]), float(abs(poles.imag[i])), stability_class(poles) != "stable"
 
 
-def robstab(usys, omega=None, *, search_limit=10.0, rtol=1e-6, n_starts=2, n_vertices=256, seed=0):
+def robstab(usys, omega=None, *, search_limit=10.0, rtol=1e-6, n_starts=2, n_vertices=256, n_refine=2, seed=0):
     """Robust-stability margin of an uncertain system over its real parameter box.
 
     Parameters
@@ -270,6 +270,8 @@ def robstab(usys, omega=None, *, search_limit=10.0, rtol=1e-6, n_starts=2, n_ver
         Local maxima of the starting sweep that the peak search refines.
     n_vertices : int
         Vertex directions tried by the search (all 2^p when 2^p <= n_vertices).
+    n_refine : int
+        Best directions the search refines by a local minimisation of the crossing size (0: none).
     seed : int
         Seed of the random vertex directions (p large).
 
@@ -331,7 +333,7 @@ def robstab(usys, omega=None, *, search_limit=10.0, rtol=1e-6, n_starts=2, n_ver
         return RobstabResult((0.0, 0.0), fr, np.nan, values, mx, np.inf, tuple(blocks), 0, rep)
     # upper bound: search, then confirm by substitution
     seeds = []
-    t_hi, dvec = _search(U, search_limit, seeds, n_vertices=n_vertices, seed=seed)
+    t_hi, dvec = _search(U, search_limit, seeds, n_vertices=n_vertices, seed=seed, n_refine=n_refine)
     if dvec is not None:
         t_hi, dvec = _strict_crossing(M, k, blocks, dvec / t_hi, t_hi)
     upper, destab, mxr, crit = np.inf, {}, np.nan, np.nan

@@ -42,7 +42,8 @@ from .chain import arm_geometry, loop_cases, published_controllers, weights
 from ..settings import settings
 
 MARGIN_COLUMNS = ["controller", "loop", "plant_parameters", "damping", "arm_model", "margin_lower", "margin_upper",
-                  "mu_upper", "peak_frequency", "crossing_frequency", "max_real_pole", "destabilizing", "repetitions"]
+                  "mu_upper", "peak_frequency", "crossing_frequency", "max_real_pole", "destabilizing", "repetitions",
+                  "box_split"]
 
 CONSISTENT = ("the box of Eq. 37 is of beta_i, eta_i (Eqs. 31-34), which the consistent arm does not have "
               "(no diagonal-plus-rank-one form, see the readings text): not determinable on it")
@@ -144,6 +145,19 @@ class UnstableInside:
     certified: bool = False
 
 
+def split_text(cert):
+    """One phrase for the margins table: what the branch and bound of the unit box concluded."""
+    if cert is None:
+        return "not needed"
+    if isinstance(cert, NotAttempted):
+        return "not attempted: " + cert.reason
+    if isinstance(cert, UnstableInside):
+        return f"unstable sub-box centre at {cert.size:.4g} of the box (confirmed)"
+    if cert.certified:
+        return f"box certified: {cert.leaves} sub-boxes, largest bound {cert.leaf_max:.4g}"
+    return f"not certified in {cert.boxes} sub-boxes (worst bound {cert.worst:.4g})"
+
+
 def margin_value(res):
     """(rs_margin, evidence): the certified margin when its bounds agree to 1 %, else undefined."""
     lo, hi = res.margin
@@ -197,10 +211,11 @@ def compute(config, parameters, coefficients, registry=None):
             continue
         J, phi = arm_geometry(case.reading, coefficients, registry)
         Gu = uncertain_loop(case.loop, case.parameters, box, J, phi)
-        res = {}
+        res, row_of = {}, {}
         for name in ("eq44", "eq40"):
             res[name] = robstab(closed_loop(Gu, Ks[name]), omega=omega, search_limit=rb["search_limit"],
-                                n_starts=rb["n_starts"])
+                                n_starts=rb["n_starts"], n_vertices=rb["n_vertices"],
+                                n_refine=rb["n_refine"])
             lo, hi = res[name].margin
             margins.append({"controller": name, "loop": case.loop, "plant_parameters": r["plant_parameters"],
                             "damping": r["damping"], "arm_model": r["arm_model"], "margin_lower": lo,
@@ -209,7 +224,9 @@ def compute(config, parameters, coefficients, registry=None):
                             "crossing_frequency": res[name].frequency,
                             "max_real_pole": res[name].max_real_pole,
                             "destabilizing": "; ".join(f"{k}={v:.6g}" for k, v in res[name].destabilizing.items()),
-                            "repetitions": "; ".join(f"{k} x{v}" for k, v in res[name].structure)})
+                            "repetitions": "; ".join(f"{k} x{v}" for k, v in res[name].structure),
+                            "box_split": "not run (Eq. 40)" if name == "eq40" else ""})
+            row_of[name] = len(margins) - 1
         # Fig. 7 under the real box: is some plant of the box unstable with Eq. 40?
         r40 = res["eq40"]
         lo, hi = r40.margin
@@ -217,6 +234,7 @@ def compute(config, parameters, coefficients, registry=None):
         rows.append(quantity_row("eq40_perturbed_stability", fig7, r, evidence=r40.report))
         r44 = res["eq44"]
         cert = split_box(closed_loop(Gu, Ks["eq44"]), r44, omega, rb)
+        margins[row_of["eq44"]]["box_split"] = split_text(cert)
         rs, rs_ev = rs_value(r44, cert)
         rows.append(quantity_row("rs_peak", rs, r, evidence=rs_ev))
         mg, mg_ev = margin_value(r44)

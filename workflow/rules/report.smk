@@ -12,6 +12,7 @@ rule report:
         pid_gains="results/pid/gains.csv",
         mu_controllers="results/mu/controllers.csv",
         synthesis="results/synthesis/quantities.csv",
+        realbox_margins="results/realbox/margins.csv",
         figures=["figures/fig06.png", "figures/fig06_envelope.png", "figures/fig07.png", "figures/fig08.png",
                  "figures/fig09.png", "figures/fig10.png", "figures/fig11.png", "figures/fig12.png",
                  "figures/fig13.png", "figures/fig14.png", "figures/fig15.png", "figures/fig16.png", "figures/fig17.png",

@@ -14,7 +14,7 @@ claims = read_table(inp.claims, dtype={a: str for a in ALL_AXES} | {"published":
 figures = {Path(f).stem: f for f in inp.figures}
 config = validate_config(dict(p.config))
 tables = stage_tables({k: read_table(inp[k]) for k in ("history", "hsv", "unit_gain", "timeresp", "pid_gains",
-                                                   "mu_controllers", "synthesis")},
+                                                   "mu_controllers", "synthesis", "realbox_margins")},
                       config)
 ctx = build_context(claims, load_registry(inp.registry), config, figures, commit=git_commit(p.basedir),
                     montecarlo=read_table(inp.montecarlo), tables=tables,
