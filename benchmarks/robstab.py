@@ -23,7 +23,8 @@ import numpy as np
 from replication.analysis.loops import SUM
 from replication.model.plant import PlantParameters, plant_ss
 from replication.stages.chain import published_controllers
-from replication.stages.realbox import closed_loop, robstab, uncertain_loop
+from replication.analysis.uncertain_loops import closed_loop, uncertain_loop
+from replication.robust import robstab
 
 PRINTED = PlantParameters([1.15, 2.68], [0.83, -0.45], [10.2, 104.1])
 BOX = 0.25

@@ -14,7 +14,9 @@ from replication.robust.lti import stability_class
 from replication.robust.robstab import RobstabResult
 from replication.stages import EXTENDS, QUANTITIES
 from replication.stages.chain import published_controllers
-from replication.stages.realbox import closed_loop, margin_value, robstab, rs_value, uncertain_loop
+from replication.analysis.uncertain_loops import closed_loop, uncertain_loop
+from replication.robust import robstab
+from replication.stages.realbox import margin_value, rs_value
 
 PRINTED = PlantParameters([1.15, 2.68], [0.83, -0.45], [10.2, 104.1])
 BOX = 0.25

@@ -144,8 +144,10 @@ AXES = {
          "real_box": "the six parameters as real uncertain parameters on the box of Eq. 37 (replication.robust.ureal, "
                      "G(s) of Eq. 41 as an LFT); RS is 1 / the robust-stability margin of robstab (a mixed-mu upper "
                      "bound certifies the lower end, a destabilising parameter set confirmed by substitution the upper "
-                     "end), Fig. 7's claim becomes 'some plant in the box is unstable with Eq. 40', RP a mixed mu with "
-                     "the performance block full complex (at least NP); undetermined where the bounds straddle 1. The "
+                     "end; where they straddle 1, a branch and bound of the box can certify it, and the value shown is then the "
+                     "largest sub-box bound, not a mu of the whole box), Fig. 7's claim becomes 'some plant in the box "
+                     "is unstable with Eq. 40', RP a mixed mu with the performance block full complex (at least NP); "
+                     "undetermined where the bounds straddle 1 and are not resolved. The "
                      "consistent arm has no beta, eta: not determinable there"},
         "RS, RP and the all-achieved claim of Fig. 10, the margin of Sec. 4.3 and Fig. 7's claim"),
     "uncertainty_weight": Axis(

@@ -120,7 +120,7 @@ def _first_crossing(f, direction, t_max, n_scan=32, iters=50):
     return np.inf
 
 
-def _search(U, t_max, seeds, n_vertices=256, seed=0, n_refine=2):
+def _search(U, t_max, n_vertices=256, seed=0, n_refine=2):
     """Smallest ||delta||_inf (normalised) found with a pole on or right of the axis, and its delta."""
     M, k, blocks = U.M, U.nw, U.blocks
     p = len(blocks)
@@ -132,7 +132,7 @@ def _search(U, t_max, seeds, n_vertices=256, seed=0, n_refine=2):
         # the strict test on the shifted abscissa
         return _abscissa(M, k, blocks, d) + STABILITY_TOL
 
-    dirs = [np.asarray(s, dtype=float) for s in seeds]
+    dirs = []
     if 2 ** p <= n_vertices:
         dirs += [np.array(v, dtype=float) for v in product((-1.0, 1.0), repeat=p)]
     else:
@@ -332,8 +332,7 @@ def robstab(usys, omega=None, *, search_limit=10.0, rtol=1e-6, n_starts=2, n_ver
                "substitution; a mode that no parameter reaches, removed from the LFT): the margin is 0.")
         return RobstabResult((0.0, 0.0), fr, np.nan, values, mx, np.inf, tuple(blocks), 0, rep)
     # upper bound: search, then confirm by substitution
-    seeds = []
-    t_hi, dvec = _search(U, search_limit, seeds, n_vertices=n_vertices, seed=seed, n_refine=n_refine)
+    t_hi, dvec = _search(U, search_limit, n_vertices=n_vertices, seed=seed, n_refine=n_refine)
     if dvec is not None:
         t_hi, dvec = _strict_crossing(M, k, blocks, dvec / t_hi, t_hi)
     upper, destab, mxr, crit = np.inf, {}, np.nan, np.nan

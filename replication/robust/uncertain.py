@@ -622,44 +622,41 @@ def append(*objs):
     return _connect(Us, np.eye(nu), None, np.eye(ny), _dyn(direct, _is_dynamic(*Us)))
 
 
-def hstack(objs):
-    """[U1, U2, ...]: outputs summed, inputs stacked."""
+def _stack(objs, horizontal):
+    """[U1, U2, ...] (``horizontal``: outputs summed, inputs stacked) or [U1; U2; ...] (inputs shared,
+    outputs stacked)."""
     Us = [as_uncertain(o) for o in objs]
-    ny = {U.noutputs for U in Us}
-    if len(ny) != 1:
-        raise UncertainError(f"hstack: expected equal output counts, got {[U.noutputs for U in Us]}")
-    ny = ny.pop()
-    nu = sum(U.ninputs for U in Us)
-    H = np.hstack([np.eye(ny)] * len(Us))
+    name, side = ("hstack", "output") if horizontal else ("vstack", "input")
+    shared = {U.noutputs if horizontal else U.ninputs for U in Us}
+    if len(shared) != 1:
+        raise UncertainError(f"{name}: expected equal {side} counts, got "
+                             f"{[U.noutputs if horizontal else U.ninputs for U in Us]}")
+    m = shared.pop()
+    if horizontal:
+        G, H = np.eye(sum(U.ninputs for U in Us)), np.hstack([np.eye(m)] * len(Us))
+    else:
+        G, H = np.vstack([np.eye(m)] * len(Us)), np.eye(sum(U.noutputs for U in Us))
+    cat = np.hstack if horizontal else np.vstack
 
     def direct(v):
         xs = [U._direct(v) for U in Us]
         if all(isinstance(x, np.ndarray) for x in xs):
-            return np.hstack(xs)
+            return cat(xs)
         ss = [_dss(x) for x in xs]
-        return control.ss(_blockdiag(*[s.A for s in ss]), _blockdiag(*[s.B for s in ss]),
-                          np.hstack([s.C for s in ss]), np.hstack([s.D for s in ss]))
-    return _connect(Us, np.eye(nu), None, H, _dyn(direct, _is_dynamic(*Us)))
+        B = _blockdiag(*[s.B for s in ss]) if horizontal else np.vstack([s.B for s in ss])
+        C = np.hstack([s.C for s in ss]) if horizontal else _blockdiag(*[s.C for s in ss])
+        return control.ss(_blockdiag(*[s.A for s in ss]), B, C, cat([s.D for s in ss]))
+    return _connect(Us, G, None, H, _dyn(direct, _is_dynamic(*Us)))
+
+
+def hstack(objs):
+    """[U1, U2, ...]: outputs summed, inputs stacked."""
+    return _stack(objs, True)
 
 
 def vstack(objs):
     """[U1; U2; ...]: inputs shared, outputs stacked."""
-    Us = [as_uncertain(o) for o in objs]
-    nus = {U.ninputs for U in Us}
-    if len(nus) != 1:
-        raise UncertainError(f"vstack: expected equal input counts, got {[U.ninputs for U in Us]}")
-    nu = nus.pop()
-    ny = sum(U.noutputs for U in Us)
-    G = np.vstack([np.eye(nu)] * len(Us))
-
-    def direct(v):
-        xs = [U._direct(v) for U in Us]
-        if all(isinstance(x, np.ndarray) for x in xs):
-            return np.vstack(xs)
-        ss = [_dss(x) for x in xs]
-        return control.ss(_blockdiag(*[s.A for s in ss]), np.vstack([s.B for s in ss]),
-                          _blockdiag(*[s.C for s in ss]), np.vstack([s.D for s in ss]))
-    return _connect(Us, G, None, np.eye(ny), _dyn(direct, _is_dynamic(*Us)))
+    return _stack(objs, False)
 
 
 def block(rows):
@@ -1057,8 +1054,7 @@ def _from_system_matrix(U, N, gi, new_size, groups):
     for (name, _), s in zip(U.blocks, sizes[j:]):
         if s:
             blocks.append((name, s))
-    params = {b[0]: U.parameters[b[0]] for b in blocks}
-    params = {**params, **{k: v for k, v in U.parameters.items()}}     # keep every declared parameter
+    params = dict(U.parameters)          # every declared parameter, also one the reduction removed
     A = N[:n_new, :n_new]
     B = N[:n_new, n_new:]
     C = N[n_new:, :n_new]

@@ -26,16 +26,16 @@ import control
 import numpy as np
 import pandas as pd
 
+from ..analysis.frequency import weighted_sensitivities
 from ..analysis.interconnection import diagonal_weight
-from ..analysis.loops import SUM
+from ..analysis.uncertain_loops import closed_loop, uncertain_loop
 from ..claims.compare import UNDEFINED
-from ..model.uncertain_plant import uncertain_physical, uncertain_plant
 from ..robust import hinfnorm
 from ..robust.boxsplit import certify_box
 from ..robust.lti import stability_class
 from ..robust.peak import mu_peak
 from ..robust.robstab import robstab
-from ..robust.uncertain import as_uncertain, feedback
+from ..robust.uncertain import as_uncertain
 from ..tables import quantities_frame, quantity_row
 from . import paper
 from .chain import arm_geometry, loop_cases, published_controllers, weights
@@ -47,27 +47,6 @@ MARGIN_COLUMNS = ["controller", "loop", "plant_parameters", "damping", "arm_mode
 
 CONSISTENT = ("the box of Eq. 37 is of beta_i, eta_i (Eqs. 31-34), which the consistent arm does not have "
               "(no diagonal-plus-rank-one form, see the readings text): not determinable on it")
-
-
-def uncertain_loop(loop, nominal, box, J_tot=None, phi_tip=None):
-    """The 2 x 2 uncertain plant a controller sees under a loop reading (printed arm).
-
-    Returns
-    -------
-    replication.robust.Uncertain
-    """
-    if loop == "literal":
-        return uncertain_plant(nominal, box)
-    if loop == "modal":
-        return uncertain_plant(nominal, box) * SUM
-    if loop == "physical":
-        return uncertain_physical(nominal, box, J_tot, phi_tip) * np.ones((1, 2))
-    raise ValueError(f"loop: expected literal, physical or modal, got {loop!r}")
-
-
-def closed_loop(Gu, K):
-    """S = (I + G K)^-1 as an uncertain system: its poles are the loop's."""
-    return feedback(as_uncertain(np.eye(Gu.noutputs)), Gu * K)
 
 
 def _ends(res):
@@ -87,23 +66,18 @@ def rs_value(res, cert=None):
                                  f"the box at {cert.size:.4g} times the ranges ({pert}; confirmed by substitution). "
                                  + res.report)
     if cert is not None and cert.certified and cert.k >= 1:
-        return cert.leaf_max, (f"certified stable over the whole box by branch and bound: {cert.leaves} sub-boxes, "
-                               f"each with its re-centred mixed-mu upper bound below 1 (largest {cert.leaf_max:.4g}, "
-                               f"the value shown) and a stable centre. " + res.report)
+        return cert.leaf_max, (f"RS holds: certified stable over the whole box by branch and bound: {cert.leaves} "
+                               f"sub-boxes, each with a stable centre and its re-centred mixed-mu upper bound below 1; "
+                               f"the value shown, {cert.leaf_max:.4g}, is the largest of those sub-box bounds, not a "
+                               f"mu of the whole box (which is certified below 1 but not bounded further). "
+                               + res.report)
     if lo > 1:
         return 1.0 / lo, f"real mu upper bound {1 / lo:.4g} < 1 (certified). " + res.report
     if hi <= 1:
         return 1.0 / hi, (f"real mu >= {1 / hi:.4g} (a destabilising parameter set inside the box, confirmed "
                           f"by substitution). " + res.report)
-    why = "" if cert is None else (
-        f" Branch and bound: not certified within {cert.boxes} sub-boxes (worst re-centred bound "
-        f"{cert.worst:.4g})." if cert.boxes else cert_note(cert))
+    why = "" if cert is None else f" Branch and bound: {split_text(cert)}."
     return UNDEFINED, f"not determinable: the bounds straddle 1 ({_ends(res)}).{why} " + res.report
-
-
-def cert_note(cert):
-    """Why branch and bound was not run."""
-    return f" Branch and bound not attempted: {cert.reason}." if getattr(cert, "reason", "") else ""
 
 
 @dataclass(frozen=True)
@@ -112,7 +86,6 @@ class NotAttempted:
 
     reason: str
     certified: bool = False
-    boxes: int = 0
 
 
 def split_box(U, res, omega, rb):
@@ -202,7 +175,7 @@ def compute(config, parameters, coefficients, registry=None):
     omega = np.logspace(np.log10(rb["w_min"]), np.log10(rb["w_max"]), int(rb["n_points"]))
     box = paper.uncertainty_box(config, registry)
     Ks = published_controllers(registry)
-    _, Wp, _ = weights(config, registry)
+    Wm, Wp, _ = weights(config, registry)
     for case in loop_cases(config, parameters, coefficients, registry):
         r = {**case.reading, "uncertainty_model": "real_box"}
         if case.parameters is None:
@@ -239,7 +212,7 @@ def compute(config, parameters, coefficients, registry=None):
         rows.append(quantity_row("rs_peak", rs, r, evidence=rs_ev))
         mg, mg_ev = margin_value(r44)
         rows.append(quantity_row("rs_margin", mg, r, evidence=mg_ev))
-        npv = np.inf if r44.margin[1] == 0 else _np_peak(Gu, Ks["eq44"], Wp)
+        npv = np.inf if r44.margin[1] == 0 else hinfnorm(weighted_sensitivities(case.plant, Ks["eq44"], Wm, Wp)["WpS"])[0]
         rp, rp_ev = (np.inf, r44.report) if r44.margin[1] == 0 else rp_value(Gu, Ks["eq44"], Wp, npv, r44, omega,
                                                                               rb["n_starts"])
         rows.append(quantity_row("rp_peak", rp, r, evidence=rp_ev))
@@ -253,10 +226,3 @@ def compute(config, parameters, coefficients, registry=None):
                 f"NP {npv:.3g}, RS {rs if rs is UNDEFINED else f'{rs:.3g}'}, RP "
                 f"{rp if rp is UNDEFINED else f'{rp:.3g}'} over the real box (all must be < 1)")))
     return {"quantities": quantities_frame(rows), "margins": pd.DataFrame(margins, columns=MARGIN_COLUMNS)}
-
-
-def _np_peak(Gu, K, Wp):
-    """||W_p S||_inf of the nominal loop (centre of the box), AB13DD."""
-    n = Gu.noutputs
-    S = control.feedback(control.ss([], [], [], np.eye(n)), Gu.nominal * K)
-    return hinfnorm(diagonal_weight(Wp, n) * S)[0]

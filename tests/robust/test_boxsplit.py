@@ -61,7 +61,7 @@ def test_certifies_the_paper_box_where_the_whole_box_bound_does_not():
     import control
     from replication.model.plant import PlantParameters, plant_ss
     from replication.stages.chain import published_controllers
-    from replication.stages.realbox import closed_loop, uncertain_loop
+    from replication.analysis.uncertain_loops import closed_loop, uncertain_loop
     nominal = PlantParameters([1.15, 2.68], [0.83, -0.45], [10.2, 104.1], zeta=0.02)
     K = published_controllers()["eq44"]
     U = closed_loop(uncertain_loop("literal", nominal, 0.25), K)
