@@ -92,8 +92,44 @@ def _block_scalings(mu, structure):
     return d / d[-1]
 
 
+def _dstep(mu, structure, omega, d_order_max, fit_tol, band=None):
+    """D-step: fit the scalings of a closed loop's mu sweep, weighted to where mu is large; the
+    smallest order within ``fit_tol`` decades (or the best tried). Returns one TF per block, last 1."""
+    one = control.tf([1.0], [1.0])
+    d = _block_scalings(mu, structure)
+    # (normalised to the sweep's own maximum: the refined peak may lie off the D-fit grid, e.g. at 0)
+    weight = (mu.upper / np.max(mu.upper)) ** 4 + 1e-3
+    new = []
+    for i in range(len(structure.blocks) - 1):
+        fit = None
+        for order in range(d_order_max + 1):
+            f = fit_magnitude(omega, d[i], order, weight=weight, band=band)
+            err = np.log10(np.abs(freqresp(f.W, omega)[0, 0])) - np.log10(d[i])
+            f_err = float(np.sqrt(np.average(err ** 2, weights=weight)))
+            if fit is None or f_err < fit[1]:
+                fit = (f, f_err)
+            if f_err <= fit_tol:
+                break
+        new.append(fit[0].W)
+    return new + [one]
+
+
+def _analyse(P, K, nmeas, ncon, blk, omega, method="auto"):
+    """(CL, mu sweep, MuPeak) of F_L(P, K)."""
+    CL = lft_lower(P, K, nmeas, ncon)
+    mu = mussv(freqresp(CL, omega), blk, lower=False, method=method)
+    if is_stable(CL):
+        pk = mu_peak(CL, blk, omega=omega, lower=False, method=method)
+    else:
+        # poles on the axis to rounding (a mode of P that K can neither move nor see): the peak of the
+        # frequency response, zoomed around every pole frequency too
+        pk = mu_peak(lambda w, CL=CL: freqresp(CL, w), blk, omega=omega, poles=np.linalg.eigvals(CL.A),
+                     lower=False, method=method)
+    return CL, mu, pk
+
+
 def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, min_improvement=1e-3,
-          verbose=True, hinf_options=None):
+          verbose=True, hinf_options=None, K0=None, d_band=None, mu_method="auto"):
     """Mu-synthesis by DK-iteration, like MATLAB's ``musyn``.
 
     Parameters
@@ -120,6 +156,16 @@ def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, 
         Passed to :func:`replication.robust.hinfsyn` (default: gamma bracket
         rtol 1e-4 and verified-norm step 5e-4: each K-step designs at the bracket's
         feasible end and steps up by 0.05 % only until its AB13DD norm verifies).
+    d_band : tuple of float, optional
+        (lo, hi) [rad/s] band for the D-scales' poles and zeros (default: that of
+        :func:`replication.robust.fitmag.fit_magnitude`, five e-folds beyond the grid).
+    mu_method : str, optional
+        The ``mussv`` upper-bound method of the mu analysis (default "auto"; "dscale" is the
+        vectorised D-scaling for complex structures of any number of blocks).
+    K0 : control.StateSpace, optional
+        Initial controller (like MATLAB's ``musyn(P, K0)``): the first D-scales are fitted to
+        F_L(P, K0) instead of starting at 1, and K0 is iteration 0 of the history (kept as the
+        result if no iteration improves on it; it must stabilise P's closed loop to count).
 
     Returns
     -------
@@ -142,6 +188,22 @@ def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, 
     if verbose:
         print(f"{'Iter':>4} {'K-step gamma':>13} {'Peak mu':>10} {'at rad/s':>10} {'D order':>8} "
               f"{'K order':>8} {'seconds':>8}", flush=True)
+    if K0 is not None:
+        t0 = time.perf_counter()
+        K0 = control.ss(*ssdata(K0))
+        CL, mu, pk = _analyse(P, K0, nmeas, ncon, blk, omega, mu_method)
+        row = dict(iteration=0, gamma=np.nan, peak_mu=pk.upper, peak_omega=pk.frequency, d_order=0,
+                   k_order=K0.nstates, seconds=time.perf_counter() - t0)
+        rows.append(row)
+        if verbose:
+            print(f"{0:>4d} {'(K0)':>13} {pk.upper:>10.4f} {pk.frequency:>10.4g} {0:>8d} {K0.nstates:>8d} "
+                  f"{row['seconds']:>8.2f}", flush=True)
+        if is_stable(CL):
+            best = (pk.upper, pk.frequency, K0, CL, mu, tuple(dscales), 0)
+        if len(structure.blocks) > 1:
+            t1 = time.perf_counter()
+            dscales = _dstep(mu, structure, omega, d_order_max, fit_tol, d_band)
+            t_fit = time.perf_counter() - t1
     for it in range(1, max_iter + 1):
         t0 = time.perf_counter()
         PD = _scaled_plant(P, dscales, structure, nmeas, ncon)
@@ -156,15 +218,7 @@ def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, 
                 print(f"{it:>4d}  stopped, {stopped}", flush=True)
             break
         K = hinf.K
-        CL = lft_lower(P, K, nmeas, ncon)
-        mu = mussv(freqresp(CL, omega), blk, lower=False)
-        if is_stable(CL):
-            pk = mu_peak(CL, blk, omega=omega, lower=False)
-        else:
-            # poles on the axis to rounding (a mode of P that K can neither move nor see): the peak of the
-            # frequency response, zoomed around every pole frequency too
-            pk = mu_peak(lambda w, CL=CL: freqresp(CL, w), blk, omega=omega, poles=np.linalg.eigvals(CL.A),
-                         lower=False)
+        CL, mu, pk = _analyse(P, K, nmeas, ncon, blk, omega, mu_method)
         peak, peak_w = pk.upper, pk.frequency
         d_order = sum(len(np.atleast_1d(np.squeeze(d.den[0][0]))) - 1 for d in dscales)
         row = dict(iteration=it, gamma=hinf.gamma, peak_mu=peak, peak_omega=peak_w,
@@ -179,24 +233,7 @@ def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, 
         if not improved or it == max_iter or len(structure.blocks) == 1:
             break
         t1 = time.perf_counter()
-        # D-step: fit the scalings of this closed loop, weighted to where mu is large.
-        d = _block_scalings(mu, structure)
-        # (normalised to the sweep's own maximum: the refined peak may lie off the D-fit grid, e.g. at 0)
-        weight = (mu.upper / np.max(mu.upper)) ** 4 + 1e-3
-        new = []
-        for i in range(len(structure.blocks) - 1):
-            fit = None
-            for order in range(d_order_max + 1):
-                f = fit_magnitude(omega, d[i], order, weight=weight)
-                err = np.log10(np.abs(freqresp(f.W, omega)[0, 0])) - np.log10(d[i])
-                f_err = float(np.sqrt(np.average(err ** 2, weights=weight)))
-                if fit is None or f_err < fit[1]:
-                    fit = (f, f_err)
-                if f_err <= fit_tol:
-                    break
-            fit = fit[0]
-            new.append(fit.W)
-        dscales = new + [one]
+        dscales = _dstep(mu, structure, omega, d_order_max, fit_tol, d_band)
         t_fit = time.perf_counter() - t1
     peak, peak_w, K, CL, mu, ds, it_best = best
     history = pd.DataFrame(rows, columns=list(HISTORY_COLUMNS))

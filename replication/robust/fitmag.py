@@ -59,7 +59,7 @@ def _tf(params, order):
     return control.tf(num, den)
 
 
-def fit_magnitude(omega, target, order, weight=None):
+def fit_magnitude(omega, target, order, weight=None, band=None):
     """Fit |W(j omega)| to ``target`` with a stable minimum-phase biproper W of ``order``.
 
     Parameters
@@ -72,6 +72,10 @@ def fit_magnitude(omega, target, order, weight=None):
         Number of poles (= number of zeros).
     weight : array_like, optional
         Least-squares weights per frequency.
+    band : tuple of float, optional
+        (lo, hi) [rad/s]: the poles and zeros are kept in this band (default: five e-folds beyond the
+        data's range on either side). A D-scale with a pole far below the grid acts as an integrator
+        on it and leaves a near-axis mode in the scaled plant.
 
     Returns
     -------
@@ -96,7 +100,9 @@ def fit_magnitude(omega, target, order, weight=None):
         starts.append(np.r_[0.0, grid[1::2], grid[0::2]])
         starts.append(np.r_[0.0, np.full(order, 0.5 * (lo + hi)), np.full(order, 0.5 * (lo + hi) + 0.1)])
         best = None
-        bounds = (np.r_[-np.inf, np.full(2 * order, lo - 5)], np.r_[np.inf, np.full(2 * order, hi + 5)])
+        blo, bhi = (lo - 5, hi + 5) if band is None else (np.log(band[0]), np.log(band[1]))
+        bounds = (np.r_[-np.inf, np.full(2 * order, blo)], np.r_[np.inf, np.full(2 * order, bhi)])
+        starts = [np.r_[x[0], np.clip(x[1:], blo + 1e-9, bhi - 1e-9)] for x in starts]
         for x0 in starts:
             x0 = x0.copy()
             x0[0] = np.mean(lt - _logmag(x0, w, order) + x0[0])

@@ -75,8 +75,9 @@ def mussv(M, blk, method="auto", lower=True):
         MATLAB BlockStructure: ``[r, c]`` full complex r x c (c > 0); ``[k, 0]``
         repeated complex scalar; ``[-k, 0]`` repeated real scalar.
     method : {"auto", "dscale", "ab13md", "dg"}
-        Upper bound: ``dscale`` vectorised D-scaling (complex, at most two
-        scaling blocks); ``ab13md`` SLICOT AB13MD (square full blocks and
+        Upper bound: ``dscale`` vectorised D-scaling (complex blocks with scalar
+        scalings: exact line search for two blocks, Osborne balancing and descent for
+        more; ``auto`` uses it for at most two); ``ab13md`` SLICOT AB13MD (full blocks, padded to square, and
         unrepeated scalars); ``dg`` general D/G scalings (any structure; full
         Hermitian D and G blocks on repeated scalars), a generalised eigenvalue
         problem solved by the method of centres, its bound certified by the
@@ -106,7 +107,10 @@ def mussv(M, blk, method="auto", lower=True):
     Ms = structure.pad(np.moveaxis(M[..., None] if single else M, -1, 0))
     how = _choose(structure, method)
     if how == "dscale":
-        up, X, G = mu_upper.dscale_complex(Ms, structure)
+        if len(structure.blocks) <= 2:
+            up, X, G = mu_upper.dscale_complex(Ms, structure)
+        else:
+            up, X, G = mu_upper.dscale_blocks(Ms, structure)
     elif how == "ab13md":
         up, X, G = mu_upper.ab13md(Ms, structure)
     else:

@@ -124,15 +124,78 @@ def dscale_complex(Ms, structure, max_iter=60, tol=1e-10):
     return best_s, X, np.zeros_like(Ms)
 
 
+def dscale_blocks(Ms, structure, sweeps=12, max_iter=60, tol=1e-9):
+    """D-scaling upper bound for complex structures with scalar D-scalings and any number of blocks,
+    vectorised over the frequencies.
+
+    log sigma-bar(X M X^-1) is convex in the log-scalings t (X = diag(e^t_i I) per block, the last
+    block's fixed at 1); its gradient is ``||u_i||^2 - ||v_i||^2`` (the top singular vectors restricted
+    to block i). The search starts from Osborne's balancing of the block norms of M and descends
+    with a backtracking step per frequency. Any X gives a valid bound, so the result is certified
+    whatever the convergence: it is sigma-bar(X M X^-1), recomputed by an SVD, for the X returned.
+
+    Returns
+    -------
+    upper : numpy.ndarray (F,)
+    X, G : numpy.ndarray (F, n, n)
+        G = 0.
+    """
+    F, n, _ = Ms.shape
+    idx = _block_index(structure)
+    if structure.has_real or not structure.diagonal_scalings:
+        raise ValueError("dscale_blocks: expected complex blocks with scalar D-scalings")
+    k = len(idx)
+    if k == 1:
+        s = np.linalg.svd(Ms, compute_uv=False)[:, 0]
+        return s, np.broadcast_to(np.eye(n), Ms.shape).copy(), np.zeros_like(Ms)
+    owner = np.concatenate([np.full(len(ix), i) for i, ix in enumerate(idx)])
+    onehot = (owner[None, :] == np.arange(k)[:, None]).astype(float)        # (k, n)
+    B2 = np.einsum("ia,fab,jb->fij", onehot, np.abs(Ms) ** 2, onehot)        # block Frobenius norms^2
+    off = 1.0 - np.eye(k)
+    t = np.zeros((F, k))
+    for _ in range(int(sweeps)):                                             # Osborne balancing
+        for i in range(k - 1):
+            E = np.exp(2.0 * (t[:, :, None] - t[:, None, :])) * B2 * off
+            r, c = E[:, i, :].sum(axis=1), E[:, :, i].sum(axis=1)
+            ok = (r > 1e-300) & (c > 1e-300)
+            t[ok, i] += 0.25 * np.log(c[ok] / r[ok])
+        t = np.clip(t - t[:, -1:], -_T_RANGE, _T_RANGE)
+
+    def scaled(tt, sel):
+        e = np.exp(tt @ onehot)                                              # (f, n)
+        return e[:, :, None] * Ms[sel] / e[:, None, :]
+
+    sel = np.arange(F)
+    s, u, v = _top_singular(scaled(t, sel))
+    step = np.ones(F)
+    for _ in range(int(max_iter)):
+        g = (np.abs(u) ** 2 - np.abs(v) ** 2) @ onehot.T                    # (F, k)
+        g[:, -1] = 0.0
+        act = np.flatnonzero((np.linalg.norm(g, axis=1) > tol) & (step > 1e-8))
+        if not act.size:
+            break
+        trial = np.clip(t[act] - step[act, None] * g[act], -_T_RANGE, _T_RANGE)
+        s_new, u_new, v_new = _top_singular(scaled(trial, act))
+        better = s_new < s[act] * (1 - 1e-12)
+        good, bad = act[better], act[~better]
+        t[good], s[good], u[good], v[good] = trial[better], s_new[better], u_new[better], v_new[better]
+        step[good] *= 1.5
+        step[bad] *= 0.3
+    X = np.zeros((F, n, n), dtype=complex)
+    X[:, np.arange(n), np.arange(n)] = np.exp(t @ onehot)
+    upper = np.linalg.svd(scaled(t, sel), compute_uv=False)[:, 0]
+    return upper, X, np.zeros_like(Ms)
+
+
 def ab13md(Ms, structure):
     """Upper bound by SLICOT AB13MD (Fan-Tits-Doyle), warm-started frequency to frequency.
 
-    Applies to square full complex blocks and unrepeated real or complex scalars. With real
+    Applies to full complex blocks (padded to square) and unrepeated real or complex scalars. With real
     blocks every frequency starts cold: a warm start from another frequency can send AB13MD's
     iteration into a loop that never returns (seen on a 2 x 2 pure-real problem near omega = 0).
     """
     if not structure.ab13md_compatible:
-        raise ValueError("ab13md: expected square full blocks and unrepeated scalars")
+        raise ValueError("ab13md: expected full blocks and unrepeated scalars")
     nblock = np.array([b.size for b in structure.blocks])
     itype = np.array([1 if b.kind == "real" else 2 for b in structure.blocks])
     F, n, _ = Ms.shape

@@ -99,8 +99,10 @@ class BlockStructure:
 
     @property
     def ab13md_compatible(self):
-        """AB13MD takes full square complex blocks and unrepeated real or complex scalars."""
-        return all(b.rows == b.cols and (b.kind == "full" or b.rows == 1) for b in self.blocks)
+        """AB13MD takes full complex blocks and unrepeated real or complex scalars: a non-square full
+        block is padded to square (:meth:`pad`), whose D-scaling d I gives the same bound as the
+        non-square block's pair (d I_cols, d I_rows)."""
+        return all(b.kind == "full" or b.rows == 1 for b in self.blocks)
 
     @property
     def diagonal_scalings(self):
