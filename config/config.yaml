@@ -45,3 +45,9 @@ montecarlo:
   seed: 2026
 comparison:
   rel_tol: 0.02
+redesign:
+  damping: 0.005            # the arm's modal damping (the paper's readings: 0, 0.005, 0.02)
+  W_u: 0.01                 # 1/(N m); not given by the paper
+  torque_budget: 10.0       # N m, peak |tau| of the 35 deg step; not given by the paper
+  n_bisect: 5
+  montecarlo: 1000

@@ -33,3 +33,14 @@ montecarlo:
   n: 8
   chunks: 2
   seed: 2026
+redesign:
+  n_points: 20
+  max_iter: 1
+  d_order_max: 1
+  n_bisect: 0
+  cover_draws: 0
+  montecarlo: 20
+  n_steps: 501
+  robstab:
+    n_points: 20
+    n_vertices: 16

@@ -253,6 +253,52 @@ properties:
       n_refine: {type: integer, minimum: 0, maximum: 100, description: "Best search directions refined by a local minimisation of the crossing size (0: none).", default: 2}
       max_boxes: {type: integer, minimum: 0, maximum: 100000, description: "Sub-boxes the branch and bound of the unit box may analyse when robstab's bounds straddle 1 (0: none).", default: 16}
       split_max_mu: {type: number, exclusiveMinimum: 0, description: "Branch and bound only when the whole box's mixed-mu bound is at most this.", default: 2.0}
+  redesign:
+    type: object
+    additionalProperties: false
+    description: >-
+      The redesign stage: mu-synthesis on the physically consistent arm (two modes for design, three for
+      validation) with the box of Eq. 37 on m_p, EI, rho, J_h, W_p of Eq. 39 and a constant W_u.
+    default: {}
+    properties:
+      damping: {type: number, minimum: 0, exclusiveMaximum: 1, description: Modal damping ratio of the arm., default: 0.005}
+      W_u: {type: number, exclusiveMinimum: 0, description: "Constant weight on the torque, 1/(N m) (not given by the paper).", default: 0.01}
+      noise:
+        type: array
+        items: {type: number, minimum: 0}
+        minItems: 2
+        maxItems: 2
+        description: Sensor-noise weights of the hub angle [rad] and the tip deflection [m].
+        default: [1.0e-5, 1.0e-5]
+      torque_budget: {type: number, exclusiveMinimum: 0, description: "Peak |tau| allowed in the 35 deg step, N m (not given by the paper).", default: 10.0}
+      cover_draws: {type: integer, minimum: 0, maximum: 100000, description: "Seeded draws of the box (besides its 16 corners) over which the third mode and W_m are covered.", default: 16}
+      cover_margin: {type: number, minimum: 1, description: "Factor on the largest third-mode peak found (for the points between the samples).", default: 2.0}
+      ucover_order: {type: integer, minimum: 0, maximum: 12, description: Order of the W_m of the compatibility check., default: 4}
+      w_min: {type: number, exclusiveMinimum: 0, description: Lowest frequency of the design grid, rad/s., default: 0.01}
+      w_max: {type: number, exclusiveMinimum: 0, description: Highest frequency of the design grid, rad/s., default: 1000.0}
+      n_points: {type: integer, minimum: 10, maximum: 100000, description: "Log-spaced design frequencies (plus clusters at the plant's modes).", default: 60}
+      max_iter: {type: integer, minimum: 1, maximum: 50, description: DK iterations., default: 4}
+      d_order_max: {type: integer, minimum: 0, maximum: 8, description: Highest D-scale order., default: 2}
+      n_bisect: {type: integer, minimum: 0, maximum: 30, description: "Designs of the bisection over the box when RP mu >= 1 at the configured box.", default: 5}
+      box_min: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: Smallest box the bisection tries., default: 0.0001}
+      reduce_tol: {type: number, minimum: 0, description: "Relative increase of the RP mu a reduced controller may have.", default: 0.01}
+      montecarlo: {type: integer, minimum: 1, maximum: 1000000, description: Seeded draws of the three-mode box., default: 1000}
+      seed: {type: integer, minimum: 0, description: Seed of the cover and Monte Carlo draws., default: 2026}
+      horizon: {type: number, exclusiveMinimum: 0, description: "Simulated time of the step responses, s.", default: 20.0}
+      n_steps: {type: integer, minimum: 10, maximum: 1000000, description: Time samples of the step responses., default: 2001}
+      torque_window: {type: number, exclusiveMinimum: 0, description: "Initial part of the step simulated again on a fine grid for the peak torque, s.", default: 3.0}
+      torque_steps: {type: integer, minimum: 10, maximum: 1000000, description: Time samples of that fine grid., default: 3001}
+      robstab:
+        type: object
+        additionalProperties: false
+        description: robstab of the three-mode closed loops over the real box.
+        default: {}
+        properties:
+          n_points: {type: integer, minimum: 10, maximum: 100000, description: Starting frequencies., default: 60}
+          search_limit: {type: number, exclusiveMinimum: 0, maximum: 1000, description: Largest perturbation searched., default: 3.0}
+          n_starts: {type: integer, minimum: 1, maximum: 50, description: Local maxima refined., default: 1}
+          n_vertices: {type: integer, minimum: 0, maximum: 100000, description: Vertex directions tried., default: 64}
+          n_refine: {type: integer, minimum: 0, maximum: 100, description: Directions refined locally., default: 0}
   time_response:
     type: object
     additionalProperties: false

@@ -116,9 +116,10 @@ def table_problem(path, require_manifest=True):
 
 
 def damaged_tables(results):
-    """Tables under the ``results`` folder that do not match their manifests: (path, why) pairs."""
+    """Tables (CSV and JSON records) under the ``results`` folder that do not match their manifests:
+    (path, why) pairs."""
     out = []
-    for path in sorted(Path(results).rglob("*.csv")):
+    for path in sorted(list(Path(results).rglob("*.csv")) + list(Path(results).rglob("[!.]*.json"))):
         problem = table_problem(path)
         if problem:
             out.append((path, problem))
@@ -184,6 +185,34 @@ def write_table(df, path):
     manifest = {"rows": int(len(df)), "columns": [str(c) for c in df.columns], "sha256": digest}
     with atomic_write(_manifest_path(path)) as tmp:
         Path(tmp).write_text(json.dumps(manifest) + "\n")
+
+
+def write_json(record, path):
+    """Write a JSON record atomically with a manifest, like :func:`write_table` (rows = top-level keys)."""
+    with atomic_write(path) as tmp:
+        Path(tmp).write_text(json.dumps(record, indent=1, allow_nan=False) + "\n")
+        digest = hashlib.sha256(Path(tmp).read_bytes()).hexdigest()
+    manifest = {"rows": len(record), "columns": sorted(record), "sha256": digest}
+    with atomic_write(_manifest_path(path)) as tmp:
+        Path(tmp).write_text(json.dumps(manifest) + "\n")
+
+
+def read_json(path, keys=()):
+    """Read a JSON record written by :func:`write_json`, verified against its manifest.
+
+    Raises
+    ------
+    TableError
+        If the file is damaged or lacks one of ``keys``.
+    """
+    problem = table_problem(path)
+    if problem:
+        raise TableError(f"record {path}: {problem}")
+    record = json.loads(Path(path).read_text())
+    missing = [k for k in keys if k not in record]
+    if missing:
+        raise TableError(f"record {path}: expected keys {list(keys)}, missing {missing}")
+    return record
 
 
 def state_space_table(sys):
