@@ -755,3 +755,7 @@ figures:
 - key: fig18
   location: Fig. 18
   caption: "Figure 18. Required motor torque for the nominal model after implementation of the optimal robust controller (solid line) and a classical PID controller (dashed line)."
+- key: fig11_redesign
+  location: Fig. 11
+  caption: "Figure 11 (redesign). Not in the paper: the redesign on the consistent arm, the counterpart of Figs. 10, 11, 12 and 14: mu of each DK design over frequency (RP, NP, RS; real parameters covered by complex blocks) and the 35 deg step of the nominal and the worst corner three-mode arm."
+  supplementary: true

@@ -14,7 +14,7 @@ BASELINE = Path(__file__).parent / "baseline" / "figures" / "fast"
 def test_every_drawn_figure_has_one_caption():
     figs = load_figures()
     assert sorted(f.key for f in figs) == sorted(p.stem for p in BASELINE.glob("*.png"))
-    assert [f.key for f in figs if f.supplementary] == ["fig06_envelope"]
+    assert [f.key for f in figs if f.supplementary] == ["fig06_envelope", "fig11_redesign"]
     for f in figs:
         assert f.caption.startswith(f"Figure {int(f.key[3:5])}") and f.location == f"Fig. {int(f.key[3:5])}"
 

@@ -210,3 +210,46 @@ def bode_figure(bode, caption=""):
         fig.suptitle(wrap(caption), fontsize=10)
         fig.tight_layout()
     return fig
+
+
+def redesign_figure(mu, responses, caption=""):
+    """The redesign (not in the paper): the mu peaks of each DK design over frequency (RP of the
+    design problem, NP, RS with the parameters covered by complex blocks) and the 35 deg step of the
+    nominal and the worst corner three-mode arm (theta, y(l), tau), for every controller verified."""
+    with plt.rc_context(STYLE):
+        fig, axes = plt.subplots(2, 2, figsize=(10, 7))
+        ax = axes[0, 0]
+        for i, (name, c) in enumerate(mu.groupby("design", sort=True)):
+            ax.loglog(c["omega"], c["rp_mu"], "-", color=f"C{i}", label=f"{name}: RP")
+            ax.loglog(c["omega"], c["np_mu"], "--", color=f"C{i}", lw=0.8, label=f"{name}: NP")
+            ax.loglog(c["omega"], c["rs_mu"], ":", color=f"C{i}", lw=1.2, label=f"{name}: RS")
+        ax.axhline(1.0, color="k", lw=0.6)
+        ax.set_xlabel("frequency [rad/s]")
+        ax.set_ylabel("mu upper bound")
+        ax.legend(fontsize=6)
+        panels = ((axes[0, 1], "theta", "theta [deg]", 180 / np.pi), (axes[1, 0], "y_tip", "y(l) [m]", 1.0),
+                  (axes[1, 1], "tau", "tau [N m]", 1.0))
+        designs = sorted(responses["design"].unique())
+        styles = {"nominal": "-", "worst corner": "--", "worst stable corner": ":"}
+        skipped = []
+        for ax, col, label, scale in panels:
+            for i, name in enumerate(designs):
+                for plant, style in styles.items():
+                    c = responses[(responses["design"] == name) & (responses["plant"] == plant)]
+                    if not len(c):
+                        continue
+                    stable = bool(np.all(c["stable"].astype(str).str.lower() == "true"))
+                    if not stable and (not np.all(np.isfinite(c["theta"])) or np.max(np.abs(c["theta"])) > 10.0):
+                        if col == "theta":
+                            skipped.append(f"{name} {plant}")
+                        continue                       # diverges: not drawn (the summary says so)
+                    tag = "" if stable else " (unstable)"
+                    ax.plot(c["t"], scale * c[col], style, color=f"C{i}", lw=1.0, label=f"{name}, {plant}{tag}")
+            ax.set_xlabel("time [s]")
+            ax.set_ylabel(label)
+        if skipped:
+            axes[0, 1].set_title(wrap("unstable and diverging, not drawn: " + ", ".join(skipped), 70), fontsize=6)
+        axes[0, 1].legend(fontsize=6)
+        fig.suptitle(wrap(caption, 110), fontsize=9)
+        fig.tight_layout()
+    return fig

@@ -184,8 +184,46 @@ def findings(verdict_table, summary, figure_keys, claims=None):
     return out
 
 
+REDESIGN_QUANTITIES = ("design_box", "order", "nominal_stability", "rp_mu", "np_mu", "rs_mu_complex", "rs_margin_lower",
+                       "rs_margin_upper", "mc_stable_fraction", "mc_spec_fraction", "overshoot", "rise_time",
+                       "ss_error", "peak_torque", "peak_tip", "spec_met", "within_budget", "worst_corner_overshoot",
+                       "worst_corner_peak_torque", "worst_stable_corner_overshoot", "worst_stable_corner_peak_torque")
+
+
+def redesign_context(summary, bisection, controller):
+    """The report's section on the redesign stage: HTML tables and the controllers' orders and poles.
+
+    Parameters
+    ----------
+    summary, bisection : pandas.DataFrame
+        ``results/redesign/summary.csv`` and ``bisection.csv``.
+    controller : dict
+        ``results/redesign/controller.json``.
+    """
+    designs = list(dict.fromkeys(summary["design"]))
+    cmp = summary[summary["quantity"].isin(REDESIGN_QUANTITIES)].copy()
+    text = cmp["text"].fillna("").astype(str)
+    cmp["shown"] = [t if t else f"{v:.4g}" for t, v in zip(text, cmp["value"])]
+    wide = cmp.pivot_table(index="quantity", columns="design", values="shown", aggfunc="first")
+    wide = wide.reindex([q for q in REDESIGN_QUANTITIES if q in wide.index])
+    wide = wide[[d for d in designs if d in wide.columns]].reset_index()
+    notes = summary[summary["quantity"].isin(("order", "rp_mu", "rs_margin_lower", "mc_stable_fraction",
+                                               "compatibility_limit", "W_a", "W_p", "W_u", "largest_box"))]
+    ctrl = []
+    for name, rec in controller["controllers"].items():
+        A = np.asarray(rec["A"], dtype=float).reshape(len(rec["A"]), -1) if rec["A"] else np.zeros((0, 0))
+        poles = np.linalg.eigvals(A) if A.size else np.array([])
+        ctrl.append({"name": name, "order": int(A.shape[0]), "box": rec["designed_for"]["box"],
+                     "rp_mu": rec["designed_for"]["rp_mu"],
+                     "poles": ", ".join(f"{p.real:.4g}{p.imag:+.4g}j" if abs(p.imag) > 0 else f"{p.real:.4g}"
+                                         for p in sorted(poles, key=lambda z: (z.real, z.imag)))})
+    return {"comparison": html_table(wide), "bisection": html_table(bisection),
+            "evidence": html_table(notes[["design", "quantity", "value", "text", "unit", "evidence"]]),
+            "controllers": ctrl, "plant": controller["plant"]}
+
+
 def build_context(claims, registry, config, figures, commit="unknown", generated=None, montecarlo=None,
-                  tables=None, timings=None, captions=None, verdicts=None):
+                  tables=None, timings=None, captions=None, verdicts=None, redesign=None):
     """Everything the template shows.
 
     Parameters
@@ -264,6 +302,7 @@ def build_context(claims, registry, config, figures, commit="unknown", generated
                      "supplementary": k in captions and captions[k].supplementary,
                      "claims": figure_claims(k, registry)} for k, p in figures.items()],
         "montecarlo": [] if montecarlo is None else montecarlo.to_dict("records"),
+        "redesign": redesign,
         "tables": [(title, text, html_table(df)) for title, text, df in (tables or [])],
         "montecarlo_config": config.get("montecarlo", {}),
         "box_percent": f"{100 * _box(config, registry):g}",

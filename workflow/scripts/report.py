@@ -6,7 +6,8 @@ from replication.files import atomic_write
 from replication.claims.readings import ALL_AXES
 from replication.claims.registry import load_registry
 from replication.report.page import build_context, git_commit, render_report, rule_times, stage_tables
-from replication.tables import read_table
+from replication.report.page import redesign_context
+from replication.tables import read_json, read_table
 
 inp, out, p = snakemake.input, snakemake.output, snakemake.params  # noqa: F821
 claims = read_table(inp.claims, dtype={a: str for a in ALL_AXES} | {"published": str, "replicated": str},
@@ -19,7 +20,9 @@ tables = stage_tables({k: read_table(inp[k]) for k in ("history", "hsv", "unit_g
 ctx = build_context(claims, load_registry(inp.registry), config, figures, commit=git_commit(p.basedir),
                     montecarlo=read_table(inp.montecarlo), tables=tables,
                     timings=rule_times(Path(inp.claims).parent / "benchmarks"),
-                    verdicts=read_table(inp.verdicts, keep_default_na=False))
+                    verdicts=read_table(inp.verdicts, keep_default_na=False),
+                    redesign=redesign_context(read_table(inp.redesign_summary), read_table(inp.redesign_bisection),
+                                              read_json(inp.redesign_controller, ("plant", "controllers"))))
 html = render_report(ctx)
 with atomic_write(out.html) as tmp:
     tmp.write_text(html, encoding="utf-8")
