@@ -191,3 +191,21 @@ def test_published_controllers_on_the_consistent_arm(fast_run):
         cl = control.interconnect(parts, inplist=["r"], outlist=["th"])
         stable = np.max(np.linalg.eigvals(cl.A).real) < 0
         assert stable == (_value(summary, name, "nominal_stability") == "stable"), name
+
+
+def test_bad_redesign_input_names_the_key(arm):
+    from replication.config import load_config
+    from replication.errors import ConfigError
+    from replication.robust.fitmag import fit_magnitude
+    from replication.stages import redesign
+    from pathlib import Path
+    cfg = load_config(Path(__file__).resolve().parent.parent / "config" / "fast.yaml",
+                      overrides={"redesign.box_min": 0.3})
+    with pytest.raises(ConfigError, match=r"redesign\.box_min: expected a value below the uncertainty box 0\.25"):
+        redesign.compute(cfg)
+    with pytest.raises(ValueError, match="deltas: expected at least one"):
+        neglected_mode_cover(arm, 0.25, [])
+    with pytest.raises(ValueError, match="margin: expected a factor >= 1"):
+        neglected_mode_cover(arm, 0.25, [{}], margin=0.5)
+    with pytest.raises(ValueError, match=r"band: expected \(lo, hi\) with 0 < lo < hi"):
+        fit_magnitude(np.logspace(-1, 1, 10), np.ones(10), 1, band=(1.0, 0.1))

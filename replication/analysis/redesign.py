@@ -16,9 +16,9 @@ generalised plant (inputs [w_par; w_a; r; d_i; n_theta; n_y; tau], outputs [z_pa
 
 For the K-step the real parameters are covered by complex full blocks (a repeated real delta I_k is
 a member of the k x k complex full block): :meth:`DesignProblem.design_blk`. The real parameters
-themselves are checked afterwards, by ``robstab`` over the box (the redesign stage).
-:meth:`DesignProblem.mixed_blk` is the structure with every repetition an independent real scalar
-(a set that still contains the repeated perturbations), for a mixed-mu bound.
+themselves are checked afterwards, by ``robstab`` over the box on the three-mode arm (the redesign
+stage). The redesign stage sets W_d = 0: with W_p(0) = 1/A = 9100, rejecting a torque disturbance
+at low frequency dominates the design; the channel is kept for other weights.
 """
 
 from dataclasses import dataclass
@@ -63,14 +63,10 @@ class DesignProblem:
         the 2 x 1 neglected-mode block, the 4 x 2 performance block ([r; d_i; n] from [z_e; z_u])."""
         return [[k, k] for _, k in self.blocks] + [[2, 1], [4, 2]]
 
-    def mixed_blk(self):
-        """The same Delta with every repetition of a parameter an independent real scalar."""
-        return [[-1, 0]] * self.n_par + [[2, 1], [4, 2]]
-
-    def rs_blk(self, mixed=True):
-        """Delta of robust stability alone (the closed loop's w_par, w_a -> z_par, z_a part)."""
-        par = [[-1, 0]] * self.n_par if mixed else [[k, k] for _, k in self.blocks]
-        return par + [[2, 1]]
+    def rs_blk(self):
+        """Delta of robust stability alone (the closed loop's w_par, w_a -> z_par, z_a part), the
+        parameters covered by complex blocks as in :meth:`design_blk`."""
+        return [[k, k] for _, k in self.blocks] + [[2, 1]]
 
 
 def design_problem(arm, box, Wp, Wu, Wa, Wd, Wn, omega=None):
@@ -196,6 +192,10 @@ def neglected_mode_cover(arm, box, deltas, margin=2.0, n_freq=2001):
     -------
     ModeCover
     """
+    if not deltas:
+        raise ValueError("deltas: expected at least one parameter point, got none")
+    if not margin >= 1:
+        raise ValueError(f"margin: expected a factor >= 1, got {margin!r}")
     peak, freqs = 0.0, []
     for d in deltas:
         sys = arm_outputs(arm_at(arm, box, d, n_modes=3))
@@ -221,8 +221,8 @@ def loop_controller(K):
 
 
 #: The mu upper-bound method of the redesign: every structure is complex with scalar D-scalings, for
-#: which the vectorised D-scaling gives AB13MD's bound (to 0.3 % on random 6-block problems, tests)
-#: many times faster.
+#: which the vectorised D-scaling is a certified bound within 1 % of AB13MD's (tests; 0.3 % at worst
+#: on 200 random 6-block problems) and many times faster.
 MU_METHOD = "dscale"
 
 
@@ -251,7 +251,7 @@ def closed_loop_mu(problem, K, omega, blk="design"):
     elif blk == "np":
         sys, structure = CL[npar + 1:, npar + 2:], [[4, 2]]
     elif blk == "rs":
-        sys, structure = CL[:npar + 1, :npar + 2], problem.rs_blk(mixed=False)
+        sys, structure = CL[:npar + 1, :npar + 2], problem.rs_blk()
     else:
         raise ValueError(f"blk: expected design, np or rs, got {blk!r}")
     return mu_peak(sys, structure, omega=omega, lower=False, method=MU_METHOD)

@@ -83,6 +83,8 @@ def fit_magnitude(omega, target, order, weight=None, band=None):
     """
     omega = np.asarray(omega, dtype=float)
     target = np.asarray(target, dtype=float)
+    if band is not None and not (len(band) == 2 and 0 < band[0] < band[1] < np.inf):
+        raise ValueError(f"band: expected (lo, hi) with 0 < lo < hi, got {band!r}")
     ok = np.isfinite(target) & (target > 0) & (omega > 0)
     if ok.sum() < 2:
         raise ValueError("fit_magnitude: expected at least two positive finite target values")

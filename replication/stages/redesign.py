@@ -8,11 +8,12 @@ The real parameters are covered by complex full blocks in the K-step (our ``musy
 G-scales). If the robust-performance mu at the configured box is not below 1, the largest box for
 which DK-iteration reaches it is found by bisection.
 
-Every design is verified on the three-mode arm: nominal stability; the RP, NP and RS mu peaks of
-the design problem (exact peak search); ``robstab`` over the real box (certified lower end,
-substitution-confirmed upper end); a seeded Monte Carlo of the three-mode box (stability and the
-spec of Eq. 39); the step responses of the nominal and of the worst corner plant; the peak torque
-against the configured budget. The published controllers of Eqs. 40 and 44, closed around the same
+Every design is checked: the RP, NP and RS mu peaks of the two-mode design problem (parameters
+covered by complex blocks; refined peak search over omega >= 0); on the three-mode arm with the
+parameters real, nominal stability, ``robstab`` over the box (certified lower end,
+substitution-confirmed upper end), a seeded Monte Carlo (stability, the spec of Eq. 39 and the
+torque budget), the step responses of the nominal, the worst and the worst stable corner plant, and
+the peak torque (on a fine grid of the first seconds) against the configured budget. The published controllers of Eqs. 40 and 44, closed around the same
 arm as the ``physical`` loop reading does (tau = u_1 + u_2), get the same checks.
 """
 
@@ -38,6 +39,7 @@ from ..robust.mu import mussv
 from ..robust.reduce import reduce
 from ..robust.robstab import robstab
 from ..robust.ucover import ucover
+from ..errors import ConfigError
 from ..settings import settings
 from . import paper
 from .chain import consistent_arm, published_controllers, replace_modes
@@ -122,17 +124,19 @@ def _bisect(pr, first):
     return rows, best
 
 
-def _orders(n):
-    small = [o for o in (1, 2, 3, 4, 5, 6, 7, 8, 10, 12, 14, 16, 20, 24, 28, 32, 40, 48, 64) if o < n]
-    return small + [n]
-
-
 def _reduce(pr, prob, omega, K, mu_full):
-    """Lowest balanced-truncation order whose controller keeps the nominal three-mode loop stable and
-    the RP mu within ``reduce_tol`` of the full order's (below 1 when the full order is)."""
+    """Lowest balanced-truncation order (every order from 1 up is tried) whose controller keeps the
+    nominal three-mode loop stable and the RP mu of the design problem within ``reduce_tol`` of the
+    full order's (below 1 when the full order's is). The other verified properties (robstab, Monte
+    Carlo, steps) are then computed for that controller, not imposed on the search.
+
+    Returns
+    -------
+    (ReductionResult, MuPeak or None)
+        None when even the full order's design loop is not stable (no mu peak is defined)."""
     tol = pr.rd["reduce_tol"]
     G3 = arm_outputs(pr.arm3)
-    for order in _orders(K.nstates):
+    for order in range(1, K.nstates + 1):
         try:
             r = reduce(K, order)
         except ValueError:
@@ -207,18 +211,22 @@ def verify(pr, design, K_loop, prob=None, omega=None, order_note=""):
                      "three-mode arm"))
     if prob is not None and ns == "stable":
         Kd = loop_controller(K_loop)
+        peaks = {}
         for what in ("design", "np", "rs"):
-            pk = closed_loop_mu(prob, Kd, omega, what)
+            pk = peaks[what] = closed_loop_mu(prob, Kd, omega, what)
             name = {"design": "rp_mu", "np": "np_mu", "rs": "rs_mu_complex"}[what]
             rows.append(_row(design, name, pk.upper if pk else np.inf, "",
-                             pk.describe() if pk else "nominal two-mode loop unstable"))
+                             (pk.describe() + " of the two-mode design problem, parameters covered by complex "
+                              "blocks") if pk else "the two-mode design loop is not stable: no mu peak"))
+    if prob is not None and ns == "stable" and peaks["design"] is not None:
         from ..robust.lti import lft_lower
         CL = lft_lower(prob.P, Kd, prob.nmeas, prob.ncon)
         F = freqresp(CL, omega)
+        # (the curves keep their grid; the peaks above are refined)
         n = prob.n_par
         rp = mussv(F, prob.design_blk(), lower=False, method=MU_METHOD).upper
         npm = mussv(F[n + 1:, n + 2:], [[4, 2]], lower=False).upper
-        rs = mussv(F[:n + 1, :n + 2], prob.rs_blk(mixed=False), lower=False, method=MU_METHOD).upper
+        rs = mussv(F[:n + 1, :n + 2], prob.rs_blk(), lower=False, method=MU_METHOD).upper
         curves += [{"design": design, "omega": w, "rp_mu": a, "np_mu": b, "rs_mu": c}
                    for w, a, b, c in zip(omega, rp, npm, rs)]
     if ns == "stable":
@@ -248,7 +256,8 @@ def verify(pr, design, K_loop, prob=None, omega=None, order_note=""):
     rows.append(_row(design, "spec_met", _spec_met(m, pr), "",
                      f"overshoot <= {pr.spec['overshoot']:g} %, rise time <= {pr.spec['rise_time']:g} s, "
                      f"|e_ss| <= {pr.spec['ss_error_fraction']:g} theta_d"))
-    rows.append(_row(design, "within_budget", bool(np.max(np.abs(tau)) <= pr.rd["torque_budget"]), "", f"peak |tau| {np.max(np.abs(tau)):.4g} N m against {pr.rd['torque_budget']:g} N m"))
+    rows.append(_row(design, "within_budget", bool(peak <= pr.rd["torque_budget"]), "",
+                     f"peak |tau| {peak:.4g} N m (fine grid) against {pr.rd['torque_budget']:g} N m"))
     worst = stable_worst = None
     n_unstable = 0
     for d in _corners():
@@ -299,9 +308,26 @@ def plant_record(pr):
 
 def compute(config, registry=None):
     """Tables of the redesign stage: ``summary``, ``bisection``, ``weights``, ``mu``, ``responses`` and
-    the ``controller`` record (a dict, written as JSON)."""
+    the ``controller`` record (a dict, written as JSON).
+
+    Raises
+    ------
+    ConfigError
+        If ``redesign.box_min`` is not below the uncertainty box (``model.uncertainty_box``, the
+        paper's 25 % when null).
+    """
     pr = _Problem(config, registry)
+    if not pr.rd["box_min"] < pr.box:
+        raise ConfigError(f"redesign.box_min: expected a value below the uncertainty box {pr.box:g} "
+                          f"(model.uncertainty_box), got {pr.rd['box_min']:g}")
     rows, resp, curves = [], [], []
+    w2, w3 = pr.arm2.free_frequencies(), pr.arm3.free_frequencies()
+    rows.append(_row("weights", "mode_shift", float(np.max(np.abs(w3[:2] / w2 - 1))), "",
+                     f"the three-mode arm's first two frequencies {w3[0]:.6g}, {w3[1]:.6g} rad/s against the "
+                     f"two-mode arm's {w2[0]:.6g}, {w2[1]:.6g}: this Rayleigh-Ritz shift is not in W_a (which "
+                     "covers the third mode's term only); a design box smaller than it does not contain the "
+                     "three-mode arm, which only the verification on the three-mode arm (robstab, Monte Carlo, "
+                     "steps) covers"))
     # weights and their compatibility (Sec. 4.2's S + T = I limit, tau -> theta)
     wgrid = np.logspace(np.log10(pr.rd["w_min"]), np.log10(pr.rd["w_max"]), 400)
     th = lambda a: control.ss(a.A, a.B, a.C[:1], a.D[:1])
@@ -358,13 +384,16 @@ def compute(config, registry=None):
     controllers = {}
     for name, p_, o_, r_, b in designs:
         red, pk = _reduce(pr, p_, o_, r_.K, r_.peak_mu)
+        rp_r = pk.upper if pk is not None else np.inf
         note = (f"balanced truncation of the order-{r_.K.nstates} DK controller (RP mu {r_.peak_mu:.4g}) to "
-                f"{red.order}: a-priori bound {red.error_bound:.3g} on ||K - K_r||, RP mu {pk.upper:.4g}")
+                f"{red.order}, the lowest order (all tried from 1) keeping the nominal three-mode loop stable "
+                f"and the RP mu within {100 * pr.rd['reduce_tol']:g} %: a-priori bound {red.error_bound:.3g} on "
+                f"||K - K_r||, RP mu {rp_r:.4g}" + ("" if pk is not None else " (design loop not stable)"))
         rr, rs_, cc = verify(pr, name, loop_controller(red.sys), p_, o_, note)
         rows += rr + [_row(name, "design_box", b, "box", f"DK-iteration at the box {b:.4g}")]
         resp += rs_
         curves += cc
-        controllers[name] = controller_record(red.sys, pr, name, b, pk.upper)
+        controllers[name] = controller_record(red.sys, pr, name, b, rp_r)
     ref = designs[0][1]
     for name, K in published_controllers(registry).items():
         K_loop = control.ss([], [], [], np.ones((1, 2))) * control.ss(K)
