@@ -437,6 +437,23 @@ def interlaces(poles, zeros, tol=1e-9):
     return bool(np.all(z < p) and np.all(p[:-1] < z[1:]))
 
 
+def corner_names(names):
+    """``names`` as a tuple, checked: distinct members of :data:`CORNER_NAMES`.
+
+    Raises
+    ------
+    ParameterError
+        If a name is unknown or repeated.
+    """
+    names = tuple(names)
+    for nm in names:
+        if nm not in _CORNER_KEYS:
+            raise ParameterError(f"names: expected names from {', '.join(CORNER_NAMES)}, got {nm!r}")
+    if len(set(names)) != len(names):
+        raise ParameterError(f"names: expected distinct names, got {names!r}")
+    return names
+
+
 def corner_arms(nominal, box=0.25, names=CORNER_NAMES):
     """The 2^k corners of the box of Eq. 37 carried to the physical parameters.
 
@@ -468,12 +485,7 @@ def corner_arms(nominal, box=0.25, names=CORNER_NAMES):
         missing from ``nominal``.
     """
     box = require_unit_interval("box", box)
-    names = tuple(names)
-    for nm in names:
-        if nm not in _CORNER_KEYS:
-            raise ParameterError(f"names: expected names from {', '.join(CORNER_NAMES)}, got {nm!r}")
-    if len(set(names)) != len(names):
-        raise ParameterError(f"names: expected distinct names, got {names!r}")
+    names = corner_names(names)
     for key in ("E", "I", "rho", "length", "J_h", "m_p"):
         if key not in nominal:
             raise ParameterError(f"nominal: expected a value for {key!r}, got keys {sorted(nominal)}")

@@ -21,20 +21,10 @@ import numpy as np
 
 from ..errors import ParameterError, require_unit_interval
 from ..robust.uncertain import as_uncertain, hstack, inv, ureal, uss, vstack
-from .arm import CORNER_NAMES, assumed_modes_arm
+from .arm import CORNER_NAMES, assumed_modes_arm, corner_names
 
 OUTPUTS = ("theta", "y_tip")
 _KEYS = {"m_p": "m_p", "EI": "E", "rho": "rho", "J_h": "J_h"}
-
-
-def _names(names):
-    names = tuple(names)
-    for nm in names:
-        if nm not in _KEYS:
-            raise ParameterError(f"names: expected names from {', '.join(CORNER_NAMES)}, got {nm!r}")
-    if len(set(names)) != len(names):
-        raise ParameterError(f"names: expected distinct names, got {names!r}")
-    return names
 
 
 def physical_parameters(arm, box, deltas, names=CORNER_NAMES):
@@ -61,7 +51,7 @@ def physical_parameters(arm, box, deltas, names=CORNER_NAMES):
     ParameterError
         For an unknown name, or a |delta| > 1.
     """
-    names = _names(names)
+    names = corner_names(names)
     p = dict(arm.parameters)
     for nm, d in deltas.items():
         if nm not in names:
@@ -128,7 +118,7 @@ def uncertain_arm(arm, box, names=CORNER_NAMES, outputs=OUTPUTS):
     box = require_unit_interval("box", box)
     if box == 0:
         raise ParameterError("box: expected 0 < box < 1, got 0 (a zero-width box has no uncertain parameter)")
-    names = _names(names)
+    names = corner_names(names)
     n, p = arm.n_modes, arm.parameters
     L = p["length"]
     labels = ["theta"] + [f"q{i + 1}" for i in range(n)] + ["y_tip"]
