@@ -1,5 +1,7 @@
 # Helpers shared by the rules. The configuration is validated once, here.
 import ast
+import os
+from functools import lru_cache
 from pathlib import Path
 
 from replication.config import validate_config
@@ -31,9 +33,16 @@ def _module_file(name):
     return None
 
 
+@lru_cache(maxsize=None)
+def _tree(path):
+    """The parsed module at ``path`` (each file parsed once per workflow load)."""
+    return ast.parse(path.read_text(), filename=str(path))
+
+
+@lru_cache(maxsize=None)
 def _imported_modules(path, name):
     """Modules a file imports anywhere in its body (lazy imports included), as absolute names."""
-    tree = ast.parse(path.read_text(), filename=str(path))
+    tree = _tree(path)
     package = name if path.name == "__init__.py" else name.rpartition(".")[0]
     found = []
     for node in ast.walk(tree):
@@ -47,18 +56,39 @@ def _imported_modules(path, name):
                 modname = node.module or ""
             found.append(modname)
             found += [f"{modname}.{a.name}" for a in node.names]  # "from . import paper" imports a module
-    return found
+    return tuple(found)
 
 
+@lru_cache(maxsize=None)
+def _package_entries():
+    """Relative paths (normalised, "/"-separated) of every file and folder inside PKG."""
+    out = set()
+    for root, dirs, files in os.walk(PKG):
+        dirs[:] = [d for d in dirs if d != "__pycache__"]
+        rel = os.path.relpath(root, PKG)
+        for name in dirs + files:
+            out.add(os.path.normpath(os.path.join(rel, name)).replace(os.sep, "/"))
+    return frozenset(out)
+
+
+def _relative(root, value):
+    """``root / value`` relative to PKG, normalised without touching the disk."""
+    joined = value if os.path.isabs(value) else os.path.join(root, value)
+    return os.path.normpath(os.path.relpath(joined, PKG)).replace(os.sep, "/")
+
+
+@lru_cache(maxsize=None)
 def _data_files(path):
     """Package data a module reads: string literals naming a data file or a data folder (one
     without Python modules, e.g. ``templates``) beside the module or at the package root."""
     out = []
-    for node in ast.walk(ast.parse(path.read_text())):
+    for node in ast.walk(_tree(path)):
         if not (isinstance(node, ast.Constant) and isinstance(node.value, str)) or not node.value.strip() \
                 or len(node.value) > 200 or "\n" in node.value:
             continue
         for root in (path.parent, PKG):
+            if _relative(root, node.value) not in _package_entries():
+                continue                                # cheap filter: names no file or folder of PKG
             target = (root / node.value).resolve()
             if target == root.resolve() or PKG.resolve() not in target.parents:
                 continue
@@ -66,7 +96,7 @@ def _data_files(path):
                 out.append(target)
             elif target.is_dir() and not any(target.rglob("*.py")):
                 out += [f for f in sorted(target.rglob("*")) if f.is_file()]
-    return out
+    return tuple(out)
 
 
 def code_inputs(script):
