@@ -16,5 +16,7 @@ rule claims:
         readings=config["readings"],
     log:
         "results/logs/claims.log",
+    benchmark:
+        "results/benchmarks/claims.tsv"
     script:
         "../scripts/claims.py"

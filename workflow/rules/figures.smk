@@ -13,6 +13,8 @@ rule figure_fig06:
         readings=config["readings"],
     log:
         "results/logs/figure_fig06.log",
+    benchmark:
+        "results/benchmarks/figure_fig06.tsv"
     script:
         "../scripts/figure_fig06.py"
 
@@ -29,6 +31,8 @@ rule figure_fig08_09:
         fig09_svg="figures/fig09.svg",
     log:
         "results/logs/figure_fig08_09.log",
+    benchmark:
+        "results/benchmarks/figure_fig08_09.tsv"
     script:
         "../scripts/figure_fig08_09.py"
 
@@ -45,6 +49,8 @@ rule figure_fig10_13:
         fig13_svg="figures/fig13.svg",
     log:
         "results/logs/figure_fig10_13.log",
+    benchmark:
+        "results/benchmarks/figure_fig10_13.tsv"
     script:
         "../scripts/figure_fig10_13.py"
 
@@ -62,6 +68,8 @@ rule figure_time:
         svg=["figures/fig07.svg", "figures/fig11.svg", "figures/fig12.svg", "figures/fig14.svg"],
     log:
         "results/logs/figure_time.log",
+    benchmark:
+        "results/benchmarks/figure_time.tsv"
     script:
         "../scripts/figure_time.py"
 
@@ -78,6 +86,8 @@ rule figure_pid:
         svg=["figures/fig16.svg", "figures/fig17.svg", "figures/fig18.svg"],
     log:
         "results/logs/figure_pid.log",
+    benchmark:
+        "results/benchmarks/figure_pid.tsv"
     script:
         "../scripts/figure_pid.py"
 
@@ -92,5 +102,7 @@ rule figure_fig15:
         svg="figures/fig15.svg",
     log:
         "results/logs/figure_fig15.log",
+    benchmark:
+        "results/benchmarks/figure_fig15.tsv"
     script:
         "../scripts/figure_fig15.py"

@@ -18,6 +18,8 @@ rule montecarlo_chunk:
         montecarlo=config["montecarlo"],
     log:
         "results/logs/montecarlo_{chunk}.log",
+    benchmark:
+        "results/benchmarks/montecarlo_{chunk}.tsv"
     script:
         "../scripts/montecarlo_chunk.py"
 
@@ -31,5 +33,7 @@ rule montecarlo_gather:
         summary="results/montecarlo/summary.csv",
     log:
         "results/logs/montecarlo_gather.log",
+    benchmark:
+        "results/benchmarks/montecarlo_gather.tsv"
     script:
         "../scripts/montecarlo_gather.py"

@@ -18,6 +18,7 @@ rule redesign:
         "results/logs/redesign.log",
     benchmark:
         "results/benchmarks/redesign.tsv"
+    priority: 40
     script:
         "../scripts/redesign.py"
 
@@ -33,5 +34,7 @@ rule figure_redesign:
         svg="figures/fig11_redesign.svg",
     log:
         "results/logs/figure_redesign.log",
+    benchmark:
+        "results/benchmarks/figure_redesign.tsv"
     script:
         "../scripts/figure_redesign.py"

@@ -28,5 +28,7 @@ rule report:
         basedir=workflow.basedir,
     log:
         "results/logs/report.log",
+    benchmark:
+        "results/benchmarks/report.tsv"
     script:
         "../scripts/report.py"

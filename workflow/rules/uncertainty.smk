@@ -17,5 +17,6 @@ rule uncertainty:
         "results/logs/uncertainty.log",
     benchmark:
         "results/benchmarks/uncertainty.tsv"
+    priority: 10
     script:
         "../scripts/uncertainty.py"
