@@ -151,6 +151,8 @@ def test_workflow_end_to_end(fast_run):
     out = changed.stdout + changed.stderr
     assert "rule uncertainty:" in out and "rule claims:" in out
     assert "rule modal:" not in out and "rule plants:" not in out
+    # realbox and redesign use the printed W_m, W_p and their own weights, never weights.W_u
+    assert "rule realbox:" not in out and "rule redesign:" not in out
 
 
 # ---------------------------------------------------------------- the cache: code inputs

@@ -45,12 +45,19 @@ def arm_geometry(reading, coefficients, registry=None):
     return float(sel["J_tot"].iloc[0]), sel["phi_tip"].to_numpy()
 
 
-def weights(config, registry=None):
-    """(W_m, W_p, W_u) of Eqs. 38, 39 and the configured constant W_u."""
-    config = settings(config)
+def printed_weights(registry=None):
+    """(W_m, W_p) of Eqs. 38 and 39 as printed (no configuration: a stage that needs only these does
+    not depend on ``weights.W_u``)."""
     Wm = multiplicative_weight(**paper.weight_parameters("eq38.W_m", registry))
     p = paper.weight_parameters("eq39.W_p", registry)
     Wp = performance_weight_coefficients(p["num_s"], p["num_0"], p["den_0"])
+    return Wm, Wp
+
+
+def weights(config, registry=None):
+    """(W_m, W_p, W_u) of Eqs. 38, 39 and the configured constant W_u."""
+    config = settings(config)
+    Wm, Wp = printed_weights(registry)
     return Wm, Wp, float(config.weights.W_u)
 
 

@@ -38,7 +38,7 @@ from ..robust.robstab import robstab
 from ..robust.uncertain import as_uncertain
 from ..tables import quantities_frame, quantity_row
 from . import paper
-from .chain import arm_geometry, loop_cases, published_controllers, weights
+from .chain import arm_geometry, loop_cases, printed_weights, published_controllers
 from ..settings import settings
 
 MARGIN_COLUMNS = ["controller", "loop", "plant_parameters", "damping", "arm_model", "margin_lower", "margin_upper",
@@ -175,7 +175,7 @@ def compute(config, parameters, coefficients, registry=None):
     omega = np.logspace(np.log10(rb["w_min"]), np.log10(rb["w_max"]), int(rb["n_points"]))
     box = paper.uncertainty_box(config, registry)
     Ks = published_controllers(registry)
-    Wm, Wp, _ = weights(config, registry)
+    Wm, Wp = printed_weights(registry)
     for case in loop_cases(config, parameters, coefficients, registry):
         r = {**case.reading, "uncertainty_model": "real_box"}
         if case.parameters is None:

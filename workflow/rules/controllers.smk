@@ -78,6 +78,7 @@ rule mu:
         "results/logs/mu.log",
     benchmark:
         "results/benchmarks/mu.tsv"
+    priority: 20
     script:
         "../scripts/mu.py"
 
@@ -94,12 +95,12 @@ rule realbox:
     params:
         readings=config["readings"],
         model=config["model"],
-        weights=config["weights"],
         realbox=config["realbox"],
     log:
         "results/logs/realbox.log",
     benchmark:
         "results/benchmarks/realbox.tsv"
+    priority: 50
     script:
         "../scripts/realbox.py"
 
@@ -168,5 +169,6 @@ rule synthesis:
         "results/logs/synthesis.log",
     benchmark:
         "results/benchmarks/synthesis.tsv"
+    priority: 30
     script:
         "../scripts/synthesis.py"
