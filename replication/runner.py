@@ -110,7 +110,7 @@ def rebuild_damaged(workdir, base, dry_run=False):
     a damaged table is never served. Files the workflow does not write are left alone."""
     from fnmatch import fnmatch
 
-    from .tables import damaged_tables, remove_table
+    from .manifests import damaged_tables, remove_table
     patterns = workflow_tables(base)
     for path, why in damaged_tables(Path(workdir) / "results"):
         rel = path.relative_to(workdir).as_posix()

@@ -11,13 +11,13 @@ import json
 import math
 from pathlib import Path
 
-import control
 import numpy as np
 import pandas as pd
 
 from .claims.readings import ALL_AXES, ANY, _fmt
 from .errors import TableError
 from .files import atomic_write
+from .manifests import _manifest_path, damaged_tables, remove_table, table_problem  # noqa: F401 (re-exported)
 
 QUANTITY_COLUMNS = ("quantity", "index") + ALL_AXES + ("value", "text", "evidence")
 
@@ -84,52 +84,6 @@ def select(df, reading, axes):
     for a in axes:
         mask &= (df[a].astype(str) == want[a]).to_numpy()
     return df[mask]
-
-
-def _manifest_path(path):
-    path = Path(path)
-    return path.with_name(f".{path.name}.manifest.json")
-
-
-def table_problem(path, require_manifest=True):
-    """Why the table at ``path`` cannot be trusted, or None when it matches its manifest.
-
-    :func:`write_table` records each table's row count, columns and SHA-256 in a manifest
-    beside it; a table truncated, overwritten or edited since then no longer matches. With
-    ``require_manifest=False`` a table without a manifest (written by an older revision)
-    is accepted; a manifest that does not match never is.
-    """
-    path = Path(path)
-    if not path.is_file():
-        return "missing"
-    mpath = _manifest_path(path)
-    try:
-        manifest = json.loads(mpath.read_text())
-    except FileNotFoundError:
-        return "no manifest (not written by this workflow's writer)" if require_manifest else None
-    except (json.JSONDecodeError, UnicodeDecodeError):
-        return "its manifest is unreadable"
-    digest = hashlib.sha256(path.read_bytes()).hexdigest()
-    if digest != manifest.get("sha256"):
-        return f"content differs from its manifest ({manifest.get('rows')} rows, sha256 {str(manifest.get('sha256'))[:12]})"
-    return None
-
-
-def damaged_tables(results):
-    """Tables (CSV and JSON records) under the ``results`` folder that do not match their manifests:
-    (path, why) pairs."""
-    out = []
-    for path in sorted(list(Path(results).rglob("*.csv")) + list(Path(results).rglob("[!.]*.json"))):
-        problem = table_problem(path)
-        if problem:
-            out.append((path, problem))
-    return out
-
-
-def remove_table(path):
-    """Delete a table and its manifest (so that the workflow rebuilds it)."""
-    Path(path).unlink(missing_ok=True)
-    _manifest_path(path).unlink(missing_ok=True)
 
 
 def read_table(path, columns=None, require_manifest=True, **read_csv):
@@ -237,4 +191,5 @@ def state_space_from_table(df):
         for _, r in df[df["matrix"] == k].iterrows():
             M[int(r["row"]), int(r["col"])] = float(r["value"])
         mats[k] = M
+    import control                                  # lazy: the runner's table checks need none of it
     return control.ss(mats["A"], mats["B"], mats["C"], mats["D"])
