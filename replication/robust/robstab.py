@@ -100,24 +100,98 @@ def _abscissa(M, k, blocks, d):
     return float(np.linalg.eigvals(a).real.max())
 
 
-def _first_crossing(f, direction, t_max, n_scan=32, iters=50):
-    """Smallest t in (0, t_max] with f(t d) >= 0 on a scan, bisected; inf if none."""
+class _Abscissa:
+    """The abscissa of the LFT (:func:`_abscissa`) of one system, for many deltas at once.
+
+    The same arithmetic as :func:`_abscissa` (F_u(M, Delta) closed by
+    :func:`replication.robust.uncertain._close_delta`, with its well-posedness test), with the
+    system's blocks extracted once and a stack of deltas closed by stacked LAPACK calls (the
+    per-call overhead of small matrices was 3/4 of the search's time). An ill-posed delta gives
+    inf, as in :func:`_abscissa`.
+    """
+
+    def __init__(self, M, k, blocks):
+        self.reps = np.array([kk for _, kk in blocks], dtype=int)
+        self.k, self.n = k, M.a.shape[0]
+        self.A, self.Bw, self.Dzw = M.a, M.b[:, :k], M.d[:k, :k]
+        self.rhs = np.hstack([M.c[:k], M.d[:k, k:]])             # Q = E^-1 [C_z, D_zu], as _close_delta
+        self.eye = np.eye(k)
+
+    def __call__(self, d):
+        return float(self.batch(np.asarray(d, dtype=float)[None, :])[0])
+
+    def batch(self, D):
+        """Abscissae at the rows of ``D`` (m, blocks): per-block deltas."""
+        vec = np.repeat(D, self.reps, axis=1)                    # (m, k): each block's delta repeated
+        DD = self.Dzw[None, :, :] * vec[:, None, :]               # D_zw Delta, exactly D_zw @ diag(vec)
+        lam = np.linalg.eigvals(DD)
+        ok = np.all(np.isfinite(lam), axis=1)
+        ok[ok] = ~(np.min(np.abs(1.0 - lam[ok]), axis=1)
+                   <= 1e-13 * np.maximum(1.0, np.abs(lam[ok]).max(axis=1)))
+        out = np.full(D.shape[0], np.inf)                        # ill-posed: counts as unstable
+        if not self.n:
+            out[ok] = -np.inf                                    # no states: no poles
+        if not (self.n and ok.any()):
+            return out
+        Q = np.linalg.solve(self.eye[None] - DD[ok], np.broadcast_to(self.rhs, (int(ok.sum()),) + self.rhs.shape))
+        a = self.A[None] + (self.Bw[None, :, :] * vec[ok][:, None, :]) @ Q[:, :, :self.n]
+        out[ok] = np.linalg.eigvals(a).real.max(axis=1)
+        return out
+
+
+def _first_crossing(f, direction, t_max, n_scan=32, iters=50, batch=None, chunk=8):
+    """Smallest t in (0, t_max] with f(t d) >= 0 on a scan, bisected; inf if none.
+
+    ``batch(D)``, when given, evaluates f at the rows of D at once: the scan then evaluates
+    ``chunk`` points at a time (the same points and the same first hit as one by one)."""
     ts = t_max * np.geomspace(1e-3, 1.0, n_scan)
     prev = 0.0
+    if batch is not None:
+        for i0 in range(0, n_scan, chunk):
+            tt = ts[i0:i0 + chunk]
+            hit = np.flatnonzero(batch(tt[:, None] * direction[None, :]) >= 0)
+            if hit.size:
+                j = i0 + int(hit[0])
+                return _bisect(f, direction, ts[j - 1] if j else 0.0, ts[j], iters, batch)
+        return np.inf
     for t in ts:
         if f(t * direction) >= 0:
-            lo, hi = prev, t
-            for _ in range(iters):
-                mid = 0.5 * (lo + hi)
-                if f(mid * direction) >= 0:
-                    hi = mid
-                else:
-                    lo = mid
-                if hi - lo <= 1e-10 * hi:
-                    break
-            return hi
+            return _bisect(f, direction, prev, t, iters)
         prev = t
     return np.inf
+
+
+def _bisect(f, direction, lo, hi, iters, batch=None):
+    """Bisect (lo, hi] with f(lo d) < 0 <= f(hi d) to where f crosses 0 (relative 1e-10); the upper end.
+
+    With ``batch``, two steps at a time: the midpoint and both possible next midpoints are evaluated
+    together, and the second step uses the one the first step leads to (the same midpoints as one
+    step at a time, so the same result)."""
+    done = 0
+    while done < iters:
+        mid = 0.5 * (lo + hi)
+        if batch is not None and iters - done >= 2:
+            v, v_lo, v_hi = batch(np.array([mid, 0.5 * (lo + mid), 0.5 * (mid + hi)])[:, None] * direction[None, :])
+        else:
+            v, v_lo, v_hi = f(mid * direction), None, None
+        if v >= 0:
+            hi, nxt = mid, v_lo
+        else:
+            lo, nxt = mid, v_hi
+        done += 1
+        if hi - lo <= 1e-10 * hi:
+            break
+        if nxt is None:
+            continue
+        mid = 0.5 * (lo + hi)                       # 0.5 (lo + mid) or 0.5 (mid + hi) above: evaluated
+        if nxt >= 0:
+            hi = mid
+        else:
+            lo = mid
+        done += 1
+        if hi - lo <= 1e-10 * hi:
+            break
+    return hi
 
 
 def _search(U, t_max, n_vertices=256, seed=0, n_refine=2):
@@ -127,10 +201,15 @@ def _search(U, t_max, n_vertices=256, seed=0, n_refine=2):
     if p == 0:
         return np.inf, None
 
+    absc = _Abscissa(M, k, blocks)
+
     def f(d):
         # a pole on the axis within rounding counts: max Re >= -tol * max(1, |p|) is approximated by
         # the strict test on the shifted abscissa
-        return _abscissa(M, k, blocks, d) + STABILITY_TOL
+        return absc(d) + STABILITY_TOL
+
+    def fb(D):
+        return absc.batch(D) + STABILITY_TOL
 
     dirs = []
     if 2 ** p <= n_vertices:
@@ -146,7 +225,7 @@ def _search(U, t_max, n_vertices=256, seed=0, n_refine=2):
         if not nd > 0:
             continue
         d = d / nd
-        t = _first_crossing(f, d, min(t_max, best_t * 1.0000001) if np.isfinite(best_t) else t_max)
+        t = _first_crossing(f, d, min(t_max, best_t * 1.0000001) if np.isfinite(best_t) else t_max, batch=fb)
         if np.isfinite(t):
             found.append((t, d))
             if t < best_t:
@@ -159,14 +238,14 @@ def _search(U, t_max, n_vertices=256, seed=0, n_refine=2):
             ny = np.abs(y).max()
             if ny < 1e-6:
                 return t_max * 10
-            tt = _first_crossing(f, y / ny, min(t_max, best_t * 1.5), n_scan=12, iters=30)
+            tt = _first_crossing(f, y / ny, min(t_max, best_t * 1.5), n_scan=12, iters=30, batch=fb)
             return tt if np.isfinite(tt) else t_max * 10
         x0 = np.arctanh(np.clip(d0, -0.999, 0.999))
         res = scipy.optimize.minimize(obj, x0, method="Nelder-Mead",
                                       options=dict(maxfev=25 * p, xatol=1e-4, fatol=1e-6 * max(t0, 1e-12)))
         y = np.tanh(res.x)
         y = y / np.abs(y).max()
-        t = _first_crossing(f, y, min(t_max, best_t * 1.5))
+        t = _first_crossing(f, y, min(t_max, best_t * 1.5), batch=fb)
         if t < best_t:
             best_t, best_d = t, y
     return best_t, (None if best_d is None else best_t * best_d)

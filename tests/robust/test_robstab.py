@@ -435,3 +435,88 @@ def test_mixed_mu_upper_bound_above_brute_force_real_mu(seed):
         assert up_rep >= brute * (1 - 1e-7), (w, up_rep, brute)
         assert up >= up_rep * (1 - 1e-6)          # independent scalars: a larger set, a larger bound
     assert found >= 1
+
+
+# ---------------------------------------------------------------- the search's batched abscissa
+
+def _random_uncertain(seed):
+    """A stable closed loop with three real parameters (one repeated), random coefficients."""
+    rng = np.random.default_rng(seed)
+    a = ureal("a", 2.0 + rng.uniform(0, 1), range=(1.0, 4.0))
+    b = ureal("b", 3.0 + rng.uniform(0, 1), range=(2.0, 5.0))
+    c = ureal("c", 1.0, range=(0.5, 1.5))
+    # s^4 + a s^3 + b s^2 + a c s + 1 (a repeated, a c a product): a polynomial with known roots per point
+    return utf([1.0], [1.0, a, b, a * c, 1.0]), (lambda v: [1.0, v["a"], v["b"], v["a"] * v["c"], 1.0])
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_batched_abscissa_is_the_substituted_systems_abscissa(seed):
+    """The search's stacked abscissa at each delta equals the largest real part of the roots of the
+    characteristic polynomial with the values substituted (numpy's roots: independent of the LFT),
+    and equals, bit for bit, the one-at-a-time abscissa it replaces."""
+    from replication.robust.robstab import _Abscissa, _abscissa
+    usys, poly = _random_uncertain(seed)
+    U = as_uncertain(usys)
+    names = [n for n, _ in U.blocks]
+    absc = _Abscissa(U.M, U.nw, U.blocks)
+    D = np.random.default_rng(seed).uniform(-1.5, 1.5, (40, len(names)))
+    got = absc.batch(D)
+    one = np.array([_abscissa(U.M, U.nw, U.blocks, d) for d in D])
+    assert np.array_equal(got, one)
+    for d, g in zip(D, got):
+        v = {n: float(U.parameters[n].value(x)) for n, x in zip(names, d)}
+        expected = np.roots(poly(v)).real.max()
+        assert abs(g - expected) <= 1e-8 * max(1.0, abs(expected)), (d, g, expected)
+
+
+def test_batched_abscissa_marks_an_ill_posed_delta_unstable():
+    """Where I - D_zw Delta is singular (here the leading coefficient b s^2 + s + 1 reaches b = 0)
+    the abscissa is inf, as one at a time."""
+    from replication.robust.robstab import _Abscissa, _abscissa
+    b = ureal("b", 1.0, range=(0.5, 1.5))
+    U = as_uncertain(utf([1.0], [b, 1.0, 1.0]))
+    absc = _Abscissa(U.M, U.nw, U.blocks)
+    D = np.array([[-2.0], [0.0], [0.5]])                  # b = 1 - 0.5 * 2 = 0 at delta = -2
+    got = absc.batch(D)
+    assert got[0] == np.inf and np.isfinite(got[1:]).all()
+    assert np.array_equal(got, [_abscissa(U.M, U.nw, U.blocks, d) for d in D])
+
+
+@pytest.mark.parametrize("root", [1e-3, 0.0371, 0.5, 2.999, 3.0])
+def test_first_crossing_batched_scan_finds_the_same_crossing(root):
+    """f(t d) = t - root crosses at t = root: the chunked scan and the one-by-one scan bisect the same
+    bracket to the same t; beyond t_max neither finds one."""
+    from replication.robust.robstab import _first_crossing
+    d = np.array([1.0, -0.5])
+
+    def f(x):
+        return x[0] - root
+
+    def fb(X):
+        return X[:, 0] - root
+    a = _first_crossing(f, d, 3.0)
+    b = _first_crossing(f, d, 3.0, batch=fb, chunk=5)
+    assert a == b and abs(a - root) <= 1e-9 * root
+    assert _first_crossing(f, d, root * 0.9, batch=fb) == np.inf == _first_crossing(f, d, root * 0.9)
+
+
+@pytest.mark.parametrize("root", [0.123456789, 0.5, 0.999])
+@pytest.mark.parametrize("iters", [1, 2, 7, 50])
+def test_two_step_bisection_takes_the_sequential_steps(root, iters):
+    """The bisection that evaluates two steps at once ends where the step-by-step one ends, for an odd
+    and an even step budget and for the 1e-10 stop; the bracket (0, 1] halves per step."""
+    from replication.robust.robstab import _bisect
+    d = np.array([1.0])
+    calls = []
+
+    def f(x):
+        calls.append(1)
+        return x[0] - root
+
+    def fb(X):
+        return X[:, 0] - root
+    seq = _bisect(f, d, 0.0, 1.0, iters)
+    n = len(calls)                                   # steps taken: the budget, or fewer at the 1e-10 stop
+    assert n == iters or (n < iters and 2.0 ** -n <= 1e-10 * seq < 2.0 ** -(n - 1))
+    assert _bisect(f, d, 0.0, 1.0, iters, fb) == seq
+    assert root <= seq <= root + 2.0 ** -n
