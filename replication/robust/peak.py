@@ -198,18 +198,28 @@ def mu_peak(M, blk, *, omega=None, poles=None, frequencies=(), rtol=1e-6, n_star
     rounds = int(np.ceil(np.log(max(1.0, float(np.max(brackets[:, 1] - brackets[:, 0], initial=1.0)) / np.log1p(rtol)))
                          / np.log((m - 1) / 2))) + 2
     start_w = [float(grid[k]) for k in starts]
+    ends = None        # bound at each bracket's two ends, known from the previous zoom step
     for _ in range(rounds):
         if not np.any(np.expm1(brackets[:, 1] - brackets[:, 0]) > rtol):
             break
         pts = np.linspace(brackets[:, 0], brackets[:, 1], m, axis=1)         # (starts, m)
-        w = np.exp(pts.ravel())
-        vals = np.asarray(mussv(response(w), blk, method=method, lower=False).upper, dtype=float).reshape(pts.shape)
+        # linspace returns the ends exactly, so after the first step they are points already evaluated
+        cols = slice(None) if ends is None else slice(1, m - 1)
+        w = np.exp(pts[:, cols].ravel())
+        vals = np.empty(pts.shape)
+        vals[:, cols] = np.asarray(mussv(response(w), blk, method=method, lower=False).upper,
+                                   dtype=float).reshape(pts[:, cols].shape)
+        if ends is not None:
+            vals[:, 0], vals[:, -1] = ends[:, 0], ends[:, 1]
         evaluations += w.size
+        ends = np.empty((pts.shape[0], 2))
         for i in range(pts.shape[0]):
             j = int(np.argmax(vals[i]))
             if vals[i, j] > best_u:
                 best_u, best_w, bracket = float(vals[i, j]), float(np.exp(pts[i, j])), i
-            brackets[i] = [pts[i, max(j - 1, 0)], pts[i, min(j + 1, m - 1)]]
+            lo_j, hi_j = max(j - 1, 0), min(j + 1, m - 1)
+            brackets[i] = [pts[i, lo_j], pts[i, hi_j]]
+            ends[i] = [vals[i, lo_j], vals[i, hi_j]]
     if bracket is None and best_w in start_w:
         bracket = start_w.index(best_w)      # the zoom never beat its start: the start's final interval
     if grid.size > 1 and 0 < best_w < grid[1] and up[0] >= best_u * (1 - 1e-9):
