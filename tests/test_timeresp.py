@@ -33,3 +33,31 @@ def test_unstable_and_decay():
     assert not m.bounded and m.overshoot == np.inf
     assert decays(t, np.exp(-3 * t) * np.sin(5 * t))
     assert not decays(t, np.sin(5 * t))
+
+
+@pytest.mark.parametrize("shift", [-1.0, 0.3])
+def test_step_input_path_is_the_one_step_recursion(shift):
+    """A constant input takes simulate's step path; it must give, bit for bit, the ZOH recursion
+    x_{k+1} = Phi x_k + Gamma u_k written out here (stable and unstable systems alike), and a
+    one-state system's samples must equal the closed form (b / a)(1 - exp(-a t))."""
+    import scipy.linalg
+    rng = np.random.default_rng(7)
+    n = 6
+    A = rng.standard_normal((n, n))
+    A = A - (np.linalg.eigvals(A).real.max() - shift) * np.eye(n)
+    B, C, D = rng.standard_normal((n, 2)), rng.standard_normal((3, n)), rng.standard_normal((3, 2))
+    t = np.linspace(0.0, 8.0, 801)
+    u = np.vstack([np.full_like(t, 0.7), np.full_like(t, -0.2)])
+    E = scipy.linalg.expm(np.block([[A, B], [np.zeros((2, n + 2))]]) * t[1])
+    Phi, Gam = E[:n, :n], E[:n, n:]
+    x, X = np.zeros(n), []
+    with np.errstate(over="ignore", invalid="ignore"):
+        for k in range(t.size):
+            X.append(x)
+            x = Phi @ x + Gam @ u[:, k]
+        expected = C @ np.array(X).T + D @ u
+        got = simulate(control.ss(A, B, C, D), t, u)
+    assert np.array_equal(got, expected, equal_nan=True)
+    a, b = 2.5, 1.5
+    y = simulate(control.ss([[-a]], [[b]], [[1.0]], [[0.0]]), t, np.ones((1, t.size)))[0]
+    assert np.allclose(y, b / a * (1 - np.exp(-a * t)), rtol=0, atol=1e-12)

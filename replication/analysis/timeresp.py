@@ -77,13 +77,29 @@ def simulate(sys, t, u):
     n, m = A.shape[0], B.shape[1]
     E = scipy.linalg.expm(np.block([[A, B], [np.zeros((m, n + m))]]) * dt[0])
     Phi, Gam = E[:n, :n], E[:n, n:]
-    x = np.zeros(n)
-    X = np.empty((t.size, n))
     with np.errstate(over="ignore", invalid="ignore"):
-        for k in range(t.size):
-            X[k] = x
-            x = Phi @ x + Gam @ u[:, k]
+        if t.size > 1 and n and np.all(u == u[:, :1]):
+            X = _constant_input_states(Phi, Gam @ u[:, 0], t.size)
+        else:
+            x = np.zeros(n)
+            X = np.empty((t.size, n))
+            for k in range(t.size):
+                X[k] = x
+                x = Phi @ x + Gam @ u[:, k]
         return C @ X.T + D @ u
+
+
+def _constant_input_states(Phi, g, N):
+    """States x_0 = 0, x_{k+1} = Phi x_k + g for k < N (rows): the recursion of :func:`simulate` for
+    a constant input, with Gamma u formed once (it is the same product at every step) and each step
+    written in place, the same arithmetic in the same order."""
+    n = Phi.shape[0]
+    X = np.empty((N, n))
+    X[0] = 0.0
+    for k in range(N - 1):
+        np.dot(Phi, X[k], out=X[k + 1])
+        X[k + 1] += g
+    return X
 
 
 def decays(t, y, tail=0.2, ratio=0.02):

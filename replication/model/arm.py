@@ -29,6 +29,7 @@ stiffening, as in the paper).
 """
 
 from dataclasses import dataclass
+from functools import lru_cache
 from itertools import product
 
 import control
@@ -221,6 +222,16 @@ class AssumedModesArm:
         return self.free_frequencies(), self.clamped_frequencies()
 
 
+@lru_cache(maxsize=8)
+def _gauss_legendre(nodes):
+    """Gauss-Legendre nodes and weights on [-1, 1] (numpy's ``leggauss``), computed once per node
+    count: a Monte Carlo over the box rebuilds the arm thousands of times with the same quadrature."""
+    xi, wq = np.polynomial.legendre.leggauss(nodes)
+    xi.setflags(write=False)
+    wq.setflags(write=False)
+    return xi, wq
+
+
 def assumed_modes_arm(E, I, rho, length, J_h, m_p, n_modes=2, zeta=0.0, quad_nodes=None):
     """Assumed-modes model of a hub-driven uniform link with a tip point mass.
 
@@ -280,7 +291,7 @@ def assumed_modes_arm(E, I, rho, length, J_h, m_p, n_modes=2, zeta=0.0, quad_nod
         raise ParameterError(f"quad_nodes: expected an integer >= 2, got {quad_nodes!r}")
 
     lam = cantilever_lambdas(n)
-    xi, wq = np.polynomial.legendre.leggauss(nodes)
+    xi, wq = _gauss_legendre(nodes)
     x, w = 0.5 * length * (xi + 1.0), 0.5 * length * wq
     unit = np.array([unit_shape(li, li * x / length) for li in lam])          # (n, nodes)
     scale = 1.0 / np.sqrt(unit ** 2 @ w)                                       # int phi^2 = 1 (Eq. 8)
