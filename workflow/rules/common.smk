@@ -1,5 +1,7 @@
 # Helpers shared by the rules. The configuration is validated once, here.
 import ast
+import hashlib
+import json
 import os
 from functools import lru_cache
 from pathlib import Path
@@ -99,14 +101,8 @@ def _data_files(path):
     return tuple(out)
 
 
-def code_inputs(script):
-    """Code inputs of the rule that runs ``workflow/scripts/<script>.py``.
-
-    The script itself and its import closure inside the package (found with ``ast``, lazy
-    imports included, each package's ``__init__`` with its modules), plus the
-    data files those modules read (registry, schema, templates). Editing any of
-    them reruns the rule; editing anything else does not.
-    """
+def _code_inputs(script):
+    """Code inputs of one script, computed from the sources (see :func:`code_inputs`)."""
     seen, todo = {}, [(SCRIPTS / f"{script}.py", "__script__")]
     while todo:
         path, name = todo.pop()
@@ -122,3 +118,60 @@ def code_inputs(script):
     for f in list(files):
         files.update(_data_files(f))
     return sorted(str(f) for f in files)
+
+
+CODE_INPUTS_CACHE = Path(".snakemake") / "replication" / "code_inputs.json"
+
+
+def _sources_key():
+    """SHA-256 of everything the code inputs depend on: where the package is, the name of every
+    file and folder in the package and the scripts folder, and the text of every Python file."""
+    h = hashlib.sha256(str(BASE.resolve()).encode())
+    for root in (PKG, SCRIPTS):
+        for dirpath, dirs, files in os.walk(root):
+            dirs[:] = sorted(d for d in dirs if d != "__pycache__")
+            for f in sorted(files):
+                path = os.path.join(dirpath, f)
+                h.update(b"\0" + path.encode() + b"\0")
+                if f.endswith(".py"):
+                    with open(path, "rb") as fh:
+                        h.update(fh.read())
+    return h.hexdigest()
+
+
+@lru_cache(maxsize=None)
+def _all_code_inputs():
+    """{script: code inputs} of every workflow script, from the cache in ``.snakemake/replication/``
+    when its key (:func:`_sources_key`) matches the sources, else computed and stored there. The key
+    covers every input of the computation, so a stale entry is never used."""
+    key = _sources_key()
+    try:
+        cached = json.loads(CODE_INPUTS_CACHE.read_text())
+        if cached.get("key") == key:
+            return cached["inputs"]
+    except (OSError, ValueError, AttributeError):
+        pass
+    inputs = {p.stem: _code_inputs(p.stem) for p in sorted(SCRIPTS.glob("*.py"))}
+    try:
+        CODE_INPUTS_CACHE.parent.mkdir(parents=True, exist_ok=True)
+        tmp = CODE_INPUTS_CACHE.with_name(f".{CODE_INPUTS_CACHE.name}.{os.getpid()}.tmp")
+        tmp.write_text(json.dumps({"key": key, "inputs": inputs}))
+        os.replace(tmp, CODE_INPUTS_CACHE)
+    except OSError:
+        pass                                          # a read-only folder: no cache, same inputs
+    return inputs
+
+
+def code_inputs(script):
+    """Code inputs of the rule that runs ``workflow/scripts/<script>.py``.
+
+    The script itself and its import closure inside the package (found with ``ast``, lazy
+    imports included, each package's ``__init__`` with its modules), plus the
+    data files those modules read (registry, schema, templates). Editing any of
+    them reruns the rule; editing anything else does not. Computed once for every script and
+    kept in ``.snakemake/replication/code_inputs.json`` under a hash of the sources.
+    """
+    inputs = _all_code_inputs()
+    if script not in inputs:
+        raise WorkflowError(f"code_inputs: no script workflow/scripts/{script}.py")
+    return list(inputs[script])
