@@ -34,7 +34,8 @@ def parse_yaml(text):
 
 def load_schema():
     """The configuration JSON schema as a dict."""
-    return yaml.safe_load(SCHEMA_PATH.read_text(encoding="utf-8"))
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml where PyYAML has it: the same data
+    return yaml.load(SCHEMA_PATH.read_text(encoding="utf-8"), Loader=loader)  # noqa: S506 - a safe loader
 
 
 def _fill_defaults(value, schema):
