@@ -13,8 +13,8 @@ checkout, e.g. a ``git worktree`` of an earlier commit, measures "before" on the
   configuration value that a subset of the rules depends on), ``--repeat`` times, each on a fresh copy.
 
 The medians are recorded, with every run's time. The per-rule table is the median over the cold
-runs of each job's wall time from its Snakemake ``benchmark:`` file (every rule has one), and the
-critical path is read from the order the jobs ran in. ``--profile`` reruns every job script of one
+runs of each job's wall time from its Snakemake ``benchmark:`` file (every rule has one).
+``--profile`` reruns every job script of one
 extra cold run under cProfile (Snakemake's ``--skip-script-cleanup`` keeps the scripts) and writes
 the top 25 functions by cumulative and by own time to ``benchmarks/profiles/<rule>.txt``.
 ``--imports`` records ``python -X importtime`` of each job script's imports (the start-up every job
@@ -85,7 +85,7 @@ def fresh(tmp, name, configfile):
 
 def measure(repo, configfile, cores, repeat):
     """Cold, no-op and incremental runs (``repeat`` each)."""
-    rec = {"cold_s": [], "noop_s": [], "incremental_s": [], "rules": {}, "order": None}
+    rec = {"cold_s": [], "noop_s": [], "incremental_s": [], "rules": {}}
     with tempfile.TemporaryDirectory(prefix="bench-workflow-") as tmp:
         finished = None
         for i in range(repeat):
@@ -95,7 +95,6 @@ def measure(repo, configfile, cores, repeat):
             rec["cold_jobs"] = len(jobs)
             for k, v in rule_times(d).items():
                 rec["rules"].setdefault(k, []).append(v)
-            rec["order"] = rec["order"] or jobs
             if finished is None:
                 finished = d
             else:
@@ -126,7 +125,7 @@ def profile(repo, configfile, cores, outdir):
     summary = {}
     with tempfile.TemporaryDirectory(prefix="bench-profile-") as tmp:
         d = fresh(tmp, "run", configfile)
-        run_workflow(repo, d, cores, "--skip-script-cleanup")
+        run_workflow(repo, d, cores, "--", "--skip-script-cleanup")
         for script in sorted((d / ".snakemake" / "scripts").glob("*.py")):
             rule = script.name.split(".", 1)[1][: -len(".py")]
             prof = Path(tmp) / f"{rule}.prof"
@@ -292,18 +291,23 @@ def main(argv=None):
     records = json.loads(ns.out.read_text()) if ns.out.is_file() else {}
     now = f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC"
     rec = records.get(ns.label, {}) if ns.no_runs else {}
+    records[ns.label] = rec
+
+    def save():                                       # after each step: a later failure loses nothing
+        ns.out.write_text(json.dumps(records, indent=1) + "\n")
     if not ns.no_runs:
         rec.update({"commit": git_head(repo), "configfile": configfile.name, "repeat": ns.repeat,
                     "recorded": now, "machine": machine()})
         rec.update(measure(repo, configfile, ns.cores, ns.repeat))
+        save()
     if ns.imports:
         rec["imports"] = import_times(repo, HERE / "profiles", ns.label)
         rec["imports_recorded"] = f"{now}, commit {git_head(repo)}"
+        save()
     if ns.profile:
         rec["profile_s"] = profile(repo, configfile, ns.cores, HERE / "profiles")
         rec["profile_recorded"] = f"{now}, commit {git_head(repo)}"
-    records[ns.label] = rec
-    ns.out.write_text(json.dumps(records, indent=1) + "\n")
+    save()
     text = ns.results.read_text() if ns.results.is_file() else "# Benchmark results\n"
     section = render({k: v for k, v in records.items() if "cold_median_s" in v})
     if BEGIN in text and END in text:

@@ -35,12 +35,16 @@ def test_unstable_and_decay():
     assert not decays(t, np.sin(5 * t))
 
 
-@pytest.mark.parametrize("shift", [-1.0, 0.3])
-def test_step_input_path_is_the_one_step_recursion(shift):
+@pytest.mark.parametrize("shift", [-1.0, 0.3, 200.0])
+def test_step_input_path_is_the_one_step_recursion(shift, monkeypatch):
     """A constant input takes simulate's step path; it must give, bit for bit, the ZOH recursion
-    x_{k+1} = Phi x_k + Gamma u_k written out here (stable and unstable systems alike), and a
-    one-state system's samples must equal the closed form (b / a)(1 - exp(-a t))."""
+    x_{k+1} = Phi x_k + Gamma u_k written out here (stable, unstable, and overflowing to inf and
+    NaN alike), and a one-state system's samples must equal the closed form (b / a)(1 - exp(-a t))."""
     import scipy.linalg
+    from replication.analysis import timeresp
+    taken = []
+    step_path = timeresp._constant_input_states
+    monkeypatch.setattr(timeresp, "_constant_input_states", lambda *a: taken.append(1) or step_path(*a))
     rng = np.random.default_rng(7)
     n = 6
     A = rng.standard_normal((n, n))
@@ -57,7 +61,10 @@ def test_step_input_path_is_the_one_step_recursion(shift):
             x = Phi @ x + Gam @ u[:, k]
         expected = C @ np.array(X).T + D @ u
         got = simulate(control.ss(A, B, C, D), t, u)
+    assert taken == [1]                                # the step path ran
     assert np.array_equal(got, expected, equal_nan=True)
+    if shift > 100:
+        assert not np.isfinite(got[:, -1]).any()        # e^(200 t) overflows: inf and NaN, as the recursion
     a, b = 2.5, 1.5
     y = simulate(control.ss([[-a]], [[b]], [[1.0]], [[0.0]]), t, np.ones((1, t.size)))[0]
     assert np.allclose(y, b / a * (1 - np.exp(-a * t)), rtol=0, atol=1e-12)

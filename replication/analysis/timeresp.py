@@ -70,6 +70,8 @@ def simulate(sys, t, u):
     sys = control.ss(sys)
     t = np.asarray(t, dtype=float)
     u = np.atleast_2d(np.asarray(u, dtype=float))
+    if u.shape[1] != t.size:
+        raise ValueError(f"simulate: expected inputs shaped (inputs, {t.size}), got {u.shape}")
     dt = np.diff(t)
     if not np.allclose(dt, dt[0], rtol=1e-9, atol=0):
         raise ValueError("simulate: expected a uniform time grid")

@@ -65,7 +65,7 @@ def _imported_modules(path, name):
 def _package_entries():
     """Relative paths (normalised, "/"-separated) of every file and folder inside PKG."""
     out = set()
-    for root, dirs, files in os.walk(PKG):
+    for root, dirs, files in os.walk(PKG, followlinks=True):
         dirs[:] = [d for d in dirs if d != "__pycache__"]
         rel = os.path.relpath(root, PKG)
         for name in dirs + files:
@@ -124,18 +124,24 @@ CODE_INPUTS_CACHE = Path(".snakemake") / "replication" / "code_inputs.json"
 
 
 def _sources_key():
-    """SHA-256 of everything the code inputs depend on: where the package is, the name of every
-    file and folder in the package and the scripts folder, and the text of every Python file."""
+    """SHA-256 of everything the code inputs depend on: this file (the algorithm), where the package
+    is, the name of every file and folder in the package and the scripts folder, and the text of
+    every Python file (a name that is not a readable regular file, e.g. an editor's dangling lock
+    link, counts by its name alone)."""
     h = hashlib.sha256(str(BASE.resolve()).encode())
+    h.update(Path(workflow.basedir, "workflow", "rules", "common.smk").read_bytes())
     for root in (PKG, SCRIPTS):
-        for dirpath, dirs, files in os.walk(root):
+        for dirpath, dirs, files in os.walk(root, followlinks=True):
             dirs[:] = sorted(d for d in dirs if d != "__pycache__")
             for f in sorted(files):
                 path = os.path.join(dirpath, f)
                 h.update(b"\0" + path.encode() + b"\0")
-                if f.endswith(".py"):
-                    with open(path, "rb") as fh:
-                        h.update(fh.read())
+                if f.endswith(".py") and os.path.isfile(path):
+                    try:
+                        with open(path, "rb") as fh:
+                            h.update(fh.read())
+                    except OSError:
+                        h.update(b"\0unreadable\0")
     return h.hexdigest()
 
 
@@ -147,7 +153,7 @@ def _all_code_inputs():
     key = _sources_key()
     try:
         cached = json.loads(CODE_INPUTS_CACHE.read_text())
-        if cached.get("key") == key:
+        if cached.get("key") == key and isinstance(cached.get("inputs"), dict):
             return cached["inputs"]
     except (OSError, ValueError, AttributeError):
         pass
