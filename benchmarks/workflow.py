@@ -217,8 +217,8 @@ def machine():
 
 def git_head(repo):
     p = subprocess.run(["git", "-C", str(repo), "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
-    dirty = subprocess.run(["git", "-C", str(repo), "status", "--porcelain", "--untracked-files=no"],
-                           capture_output=True, text=True).stdout.strip()
+    dirty = subprocess.run(["git", "-C", str(repo), "status", "--porcelain", "--untracked-files=no", "--", ".",
+                            ":(exclude)benchmarks"], capture_output=True, text=True).stdout.strip()
     return p.stdout.strip() + ("+changes" if dirty else "")
 
 
