@@ -61,7 +61,12 @@ def test_interrupted_then_killed_run_resumes_to_the_same_results(tmp_path, fast_
     proc = _start_then_wait_for(cmd, tmp_path, "plants/quantities.csv", stdout=subprocess.PIPE,
                                 stderr=subprocess.STDOUT, text=True)
     os.killpg(proc.pid, signal.SIGINT)                       # like Ctrl-C in a terminal
-    proc.wait(timeout=120)
+    try:
+        out, _ = proc.communicate(timeout=120)               # read the output while waiting: never a full pipe
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        out, _ = proc.communicate()
+        pytest.fail(f"the interrupted run did not stop within 120 s; its output ends:\n{out[-4000:]}")
     assert proc.returncode != 0 and not (tmp_path / "report" / "index.html").exists()   # really interrupted
     assert not list(locks.glob("*.lock"))                   # Snakemake shut down by itself
 

@@ -4,7 +4,7 @@ import re
 
 import pytest
 import yaml
-from hypothesis import given
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from replication.errors import RegistryError
@@ -150,7 +150,11 @@ def test_a_second_load_of_an_edited_file_sees_the_edit(tmp_path):
 def test_tolerance_is_accepted_exactly_in_the_open_unit_interval(tol):
     """Any value, NaN, infinities, integers and text included: only 0 < tolerance < 1 parses."""
     text = GOOD.rstrip("\n") + f"\n  tolerance: {yaml.safe_dump(tol, default_flow_style=True).splitlines()[0]}\n"
-    value = yaml.safe_load(text)["entries"][0]["tolerance"]
+    try:
+        value = yaml.safe_load(text)["entries"][0]["tolerance"]
+    except yaml.YAMLError:
+        assume(False)    # a text the one-line dump cannot carry (e.g. "\n" dumps over two lines): not a case
+
     ok = isinstance(value, (int, float)) and not isinstance(value, bool) and 0 < value < 1
     if ok:
         assert parse_registry(text)[0].tolerance == value
