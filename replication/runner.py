@@ -124,9 +124,14 @@ def rebuild_damaged(workdir, base, dry_run=False):
 
 
 def _die_with_parent():
-    """In the child: receive SIGTERM when the wrapper dies (Linux), so Snakemake never outlives it."""
+    """In the child: receive SIGTERM when the wrapper dies (Linux), so Snakemake never outlives it;
+    and the forwarded signals at their default disposition. A process started in the background
+    by a shell without job control inherits SIGINT and SIGQUIT ignored, and so would Snakemake,
+    which then ran to the end after a forwarded Ctrl-C."""
     import ctypes
     import signal
+    for name in FORWARDED:
+        signal.signal(getattr(signal, name), signal.SIG_DFL)
     try:
         ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)   # PR_SET_PDEATHSIG
     except OSError:

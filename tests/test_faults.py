@@ -204,3 +204,18 @@ def test_a_failed_stage_fails_every_run_until_it_succeeds(tmp_path, fast_run):
     fixed = run()
     assert fixed.returncode == 0, fixed.stderr[-3000:]
     pd.testing.assert_frame_equal(_claims(work), _claims(ref_dir))
+
+
+def test_forwarded_signals_are_not_ignored_by_snakemake_when_the_wrapper_inherited_them_ignored():
+    """A shell without job control starts a background command with SIGINT ignored; `replicate`
+    installs its own forwarding handler, but Snakemake inherited the ignored disposition and ran to
+    the end after a forwarded Ctrl-C. The child must start with SIGINT at its default, where Python
+    installs KeyboardInterrupt."""
+    from replication.runner import run_forwarding_signals
+    code = ("import signal, sys; "
+            "sys.exit(0 if signal.getsignal(signal.SIGINT) is signal.default_int_handler else 3)")
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        assert run_forwarding_signals([sys.executable, "-c", code]) == 0
+    finally:
+        signal.signal(signal.SIGINT, previous)
