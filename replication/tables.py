@@ -17,7 +17,7 @@ import pandas as pd
 from .claims.readings import ALL_AXES, ANY, _fmt
 from .errors import TableError
 from .files import atomic_write
-from .manifests import _manifest_path, damaged_tables, remove_table, table_problem  # noqa: F401 (re-exported)
+from .manifests import _manifest_path, table_problem
 
 QUANTITY_COLUMNS = ("quantity", "index") + ALL_AXES + ("value", "text", "evidence")
 

@@ -30,7 +30,7 @@ from slycot.exceptions import SlycotArithmeticError
 
 from .lti import STABILITY_TOL, freqresp, invariant_zeros, ssdata, stability_class
 from .peak import mu_peak
-from .uncertain import UncertainError, _close_delta, as_uncertain
+from .uncertain import UncertainError, _close_delta_batch, as_uncertain
 
 
 @dataclass(frozen=True)
@@ -89,53 +89,33 @@ class RobstabResult:
 
 
 def _abscissa(M, k, blocks, d):
-    """Largest real part of the poles of the LFT at normalised deltas ``d`` (per block)."""
-    vec = np.concatenate([np.full(kk, di) for (_, kk), di in zip(blocks, d)]) if blocks else np.zeros(0)
-    try:
-        a = _close_delta(M, vec, k)[0]
-    except UncertainError:
-        return np.inf                                   # ill-posed there: counts as unstable
-    if not a.size:
-        return -np.inf
-    return float(np.linalg.eigvals(a).real.max())
+    """Largest real part of the poles of the LFT at normalised deltas ``d`` (per block); inf where
+    the LFT is ill-posed (counts as unstable), -inf when it has no states."""
+    return float(_Abscissa(M, k, blocks).batch(np.asarray(d, dtype=float)[None, :])[0])
 
 
 class _Abscissa:
-    """The abscissa of the LFT (:func:`_abscissa`) of one system, for many deltas at once.
-
-    The same arithmetic as :func:`_abscissa` (F_u(M, Delta) closed by
-    :func:`replication.robust.uncertain._close_delta`, with its well-posedness test), with the
-    system's blocks extracted once and a stack of deltas closed by stacked LAPACK calls (the
-    per-call overhead of small matrices was 3/4 of the search's time). An ill-posed delta gives
-    inf, as in :func:`_abscissa`.
+    """The abscissa of the LFT (:func:`_abscissa`) of one system, for many deltas at once: F_u(M, Delta)
+    closed by :func:`replication.robust.uncertain._close_delta_batch` (stacked LAPACK calls; the
+    per-call overhead of small matrices was 3/4 of the search's time). An ill-posed delta gives inf.
     """
 
     def __init__(self, M, k, blocks):
+        self.M, self.k = M, k
         self.reps = np.array([kk for _, kk in blocks], dtype=int)
-        self.k, self.n = k, M.a.shape[0]
-        self.A, self.Bw, self.Dzw = M.a, M.b[:, :k], M.d[:k, :k]
-        self.rhs = np.hstack([M.c[:k], M.d[:k, k:]])             # Q = E^-1 [C_z, D_zu], as _close_delta
-        self.eye = np.eye(k)
 
     def __call__(self, d):
         return float(self.batch(np.asarray(d, dtype=float)[None, :])[0])
 
     def batch(self, D):
         """Abscissae at the rows of ``D`` (m, blocks): per-block deltas."""
-        vec = np.repeat(D, self.reps, axis=1)                    # (m, k): each block's delta repeated
-        DD = self.Dzw[None, :, :] * vec[:, None, :]               # D_zw Delta, exactly D_zw @ diag(vec)
-        lam = np.linalg.eigvals(DD)
-        ok = np.all(np.isfinite(lam), axis=1)
-        ok[ok] = ~(np.min(np.abs(1.0 - lam[ok]), axis=1)
-                   <= 1e-13 * np.maximum(1.0, np.abs(lam[ok]).max(axis=1)))
+        D = np.asarray(D, dtype=float)
+        ok, a, _, _, _ = _close_delta_batch(self.M, np.repeat(D, self.reps, axis=1), self.k, states_only=True)
         out = np.full(D.shape[0], np.inf)                        # ill-posed: counts as unstable
-        if not self.n:
+        if not self.M.a.shape[0]:
             out[ok] = -np.inf                                    # no states: no poles
-        if not (self.n and ok.any()):
-            return out
-        Q = np.linalg.solve(self.eye[None] - DD[ok], np.broadcast_to(self.rhs, (int(ok.sum()),) + self.rhs.shape))
-        a = self.A[None] + (self.Bw[None, :, :] * vec[ok][:, None, :]) @ Q[:, :, :self.n]
-        out[ok] = np.linalg.eigvals(a).real.max(axis=1)
+        elif ok.any():
+            out[ok] = np.linalg.eigvals(a).real.max(axis=1)
         return out
 
 

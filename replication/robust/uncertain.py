@@ -882,26 +882,59 @@ def utf(num, den):
 # closing Delta numerically; block bookkeeping; reduction
 
 def _close_delta(M, delta, k):
-    """(A, B, C, D) of F_u(M, diag(delta)) (delta a vector of the k Delta-channel values)."""
+    """(A, B, C, D) of F_u(M, diag(delta)) (delta a vector of the k Delta-channel values).
+
+    Raises
+    ------
+    UncertainError
+        If the LFT is ill-posed there (see :func:`_close_delta_batch`).
+    """
     if k == 0:
         return M.a, M.b, M.c, M.d
-    Dl = np.diag(delta)
-    Dzw, Dzu, Dyw, Dyu = M.d[:k, :k], M.d[:k, k:], M.d[k:, :k], M.d[k:, k:]
-    E = np.eye(k) - Dzw @ Dl
-    # singular when D_zw Delta has an eigenvalue 1: invariant to the scaling of the Delta channels,
-    # unlike cond(E) (1 for any nonzero 1 x 1 E, however small; 1e16 for a well-posed LFT whose
-    # channels carry gains 1e9 and 1e-9)
-    lam = np.linalg.eigvals(Dzw @ Dl)
-    if not np.all(np.isfinite(lam)) or np.min(np.abs(1.0 - lam)) <= 1e-13 * max(1.0, np.abs(lam).max()):
+    ok, a, b, c, d = _close_delta_batch(M, np.asarray(delta, dtype=float)[None, :], k)
+    if not ok[0]:
         raise UncertainError("the LFT is singular at these parameter values (I - D_zw Delta is not invertible)")
-    Q = np.linalg.solve(E, np.hstack([M.c[:k], Dzu]))          # z = Q [x; u]
+    return a[0], b[0], c[0], d[0]
+
+
+def _close_delta_batch(M, deltas, k, states_only=False):
+    """F_u(M, diag(delta)) for each row ``delta`` of ``deltas`` (m, k), by stacked LAPACK calls.
+
+    Returns
+    -------
+    ok : numpy.ndarray of bool, shape (m,)
+        Rows where the LFT is well-posed: D_zw Delta has no eigenvalue within 1e-13 (relative) of
+        1. This test is invariant to the scaling of the Delta channels, unlike cond(I - D_zw Delta)
+        (1 for any nonzero 1 x 1 matrix, however small; 1e16 for a well-posed LFT whose channels
+        carry gains 1e9 and 1e-9).
+    A, B, C, D : numpy.ndarray
+        Stacks of the closed realisation at the well-posed rows only (``ok.sum()`` of them); B, C
+        and D are None when ``states_only``.
+    """
+    V = np.asarray(deltas, dtype=float)
+    m = V.shape[0]
+    if k == 0:
+        stack = lambda X: np.broadcast_to(X, (m,) + X.shape)
+        return (np.ones(m, dtype=bool), stack(M.a)) + ((None,) * 3 if states_only else
+                                                      (stack(M.b), stack(M.c), stack(M.d)))
     n = M.a.shape[0]
-    Bw, Cy = M.b[:, :k], M.c[k:]
-    a = M.a + Bw @ Dl @ Q[:, :n]
-    b = M.b[:, k:] + Bw @ Dl @ Q[:, n:]
-    c = Cy + Dyw @ Dl @ Q[:, :n]
-    d = Dyu + Dyw @ Dl @ Q[:, n:]
-    return a, b, c, d
+    Dzw, Dzu, Dyw, Dyu = M.d[:k, :k], M.d[:k, k:], M.d[k:, :k], M.d[k:, k:]
+    DD = Dzw[None, :, :] * V[:, None, :]                       # D_zw Delta, exactly D_zw @ diag(delta)
+    lam = np.linalg.eigvals(DD)
+    ok = np.all(np.isfinite(lam), axis=1)
+    ok[ok] = ~(np.min(np.abs(1.0 - lam[ok]), axis=1) <= 1e-13 * np.maximum(1.0, np.abs(lam[ok]).max(axis=1)))
+    V, DD = V[ok], DD[ok]
+    rhs = np.hstack([M.c[:k], Dzu])
+    Q = np.linalg.solve(np.eye(k)[None] - DD, np.broadcast_to(rhs, (V.shape[0],) + rhs.shape))  # z = Q [x; u]
+    BwD = M.b[:, :k][None, :, :] * V[:, None, :]               # B_w Delta, exactly B_w @ diag(delta)
+    a = M.a[None] + BwD @ Q[:, :, :n]
+    if states_only:
+        return ok, a, None, None, None
+    DywD = Dyw[None, :, :] * V[:, None, :]
+    b = M.b[:, k:][None] + BwD @ Q[:, :, n:]
+    c = M.c[k:][None] + DywD @ Q[:, :, :n]
+    d = Dyu[None] + DywD @ Q[:, :, n:]
+    return ok, a, b, c, d
 
 
 def _permute_channels(M, perm, k):

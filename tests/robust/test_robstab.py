@@ -453,16 +453,21 @@ def _random_uncertain(seed):
 def test_batched_abscissa_is_the_substituted_systems_abscissa(seed):
     """The search's stacked abscissa at each delta equals the largest real part of the roots of the
     characteristic polynomial with the values substituted (numpy's roots: independent of the LFT),
-    and equals, bit for bit, the one-at-a-time abscissa it replaces."""
+    and equals, bit for bit, the abscissa of the LFT closed at that delta alone (a row does not
+    depend on its neighbours in the stack)."""
     from replication.robust.robstab import _Abscissa, _abscissa
+    from replication.robust.uncertain import _close_delta
     usys, poly = _random_uncertain(seed)
     U = as_uncertain(usys)
     names = [n for n, _ in U.blocks]
+    counts = [k for _, k in U.blocks]
     absc = _Abscissa(U.M, U.nw, U.blocks)
     D = np.random.default_rng(seed).uniform(-1.5, 1.5, (40, len(names)))
     got = absc.batch(D)
-    one = np.array([_abscissa(U.M, U.nw, U.blocks, d) for d in D])
+    one = np.array([np.linalg.eigvals(_close_delta(U.M, np.repeat(d, counts), U.nw)[0]).real.max() for d in D])
     assert np.array_equal(got, one)
+    assert np.array_equal(got, [_abscissa(U.M, U.nw, U.blocks, d) for d in D])
+    assert np.array_equal(got, [absc(d) for d in D])
     for d, g in zip(D, got):
         v = {n: float(U.parameters[n].value(x)) for n, x in zip(names, d)}
         expected = np.roots(poly(v)).real.max()
@@ -479,7 +484,9 @@ def test_batched_abscissa_marks_an_ill_posed_delta_unstable():
     D = np.array([[-2.0], [0.0], [0.5]])                  # b = 1 - 0.5 * 2 = 0 at delta = -2
     got = absc.batch(D)
     assert got[0] == np.inf and np.isfinite(got[1:]).all()
-    assert np.array_equal(got, [_abscissa(U.M, U.nw, U.blocks, d) for d in D])
+    for d, g in zip(D[1:, 0], got[1:]):                   # b s^2 + s + 1 at b = 1 + 0.5 d
+        assert g == pytest.approx(np.roots([1.0 + 0.5 * d, 1.0, 1.0]).real.max(), rel=1e-9)
+    assert _abscissa(U.M, U.nw, U.blocks, D[0]) == np.inf
 
 
 @pytest.mark.parametrize("root", [1e-3, 0.0371, 0.5, 2.999, 3.0])

@@ -463,6 +463,50 @@ def test_evaluate_lft_at_a_singular_point_is_refused():
         U.sample({"c": 2.0})
 
 
+def test_batched_closing_equals_the_substituted_systems_row_by_row():
+    """Closing the LFT for a stack of deltas at once (the robust-stability search's path) gives, at
+    every row, the python-control construction with the values substituted (and ``sample``), and
+    bit for bit the one-at-a-time closing: a row does not depend on its neighbours in the stack."""
+    from replication.robust.uncertain import _close_delta, _close_delta_batch
+    a, b, c = params()
+    U = feedback(append(uS(a, b, c), uG(a, b, c)), block([[0.0, a], [c, 0.0]]))
+    names = [n for n, _ in U.blocks]
+    counts = [k for _, k in U.blocks]
+    rng = np.random.default_rng(7)
+    D = rng.uniform(-1, 1, (12, len(names)))
+    ok, A, B, C, DD = _close_delta_batch(U.M, np.repeat(D, counts, axis=1), U.nw)
+    assert ok.all() and A.shape[0] == B.shape[0] == C.shape[0] == DD.shape[0] == len(D)
+    ok2, A2, B2, C2, D2 = _close_delta_batch(U.M, np.repeat(D, counts, axis=1), U.nw, states_only=True)
+    assert np.array_equal(A2, A) and B2 is C2 is D2 is None
+    for i, d in enumerate(D):
+        v = {**NOMINALS, **{n: float(to_value(n, x)) for n, x in zip(names, d)}}
+        ref = response(control.feedback(control.append(hand_S(v), control.ss(hand_G(v))),
+                                        const([[0.0, v["a"]], [v["c"], 0.0]])))
+        got = response(control.ss(A[i], B[i], C[i], DD[i]))
+        assert relerr(got, ref) < 1e-9, (d, relerr(got, ref))
+        assert relerr(response(U.sample({n: v[n] for n in names})), ref) < 1e-9
+        one = _close_delta(U.M, np.repeat(d, counts), U.nw)
+        assert all(np.array_equal(x, y) for x, y in zip(one, (A[i], B[i], C[i], DD[i])))
+
+
+def test_batched_closing_flags_exactly_the_ill_posed_rows():
+    """c / (2 - c) with c in [0.5, 1.5]: its LFT is singular at c = 2 (delta = 2) only; the stack keeps
+    the well-posed rows, and closing that row alone raises."""
+    from replication.robust.uncertain import _close_delta, _close_delta_batch
+    c = ureal("c", 1.0, range=(0.5, 1.5))
+    U = as_uncertain(c / (2 - c))
+    k = U.nw
+    deltas = np.array([0.0, 2.0, -1.0, 1.0])
+    V = np.repeat(deltas[:, None], k, axis=1)
+    ok, A, B, C, D = _close_delta_batch(U.M, V, k)
+    assert ok.tolist() == [True, False, True, True] and D.shape[0] == 3
+    for d, got in zip(deltas[ok], D):
+        value = 1.0 + 0.5 * d
+        assert got[0, 0] == pytest.approx(value / (2 - value), rel=1e-12)
+    with pytest.raises(UncertainError, match="singular"):
+        _close_delta(U.M, V[1], k)
+
+
 def test_improper_utf_and_bad_coefficients():
     a, b, c = params()
     with pytest.raises(UncertainError, match=r"utf: improper: numerator degree 2 > denominator degree 1"):
