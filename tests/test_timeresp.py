@@ -68,3 +68,76 @@ def test_step_input_path_is_the_one_step_recursion(shift, monkeypatch):
     a, b = 2.5, 1.5
     y = simulate(control.ss([[-a]], [[b]], [[1.0]], [[0.0]]), t, np.ones((1, t.size)))[0]
     assert np.allclose(y, b / a * (1 - np.exp(-a * t)), rtol=0, atol=1e-12)
+
+
+def _zoh_recursion(sys, t, u):
+    """The ZOH recursion x_{k+1} = Phi x_k + Gamma u_k written out (one system, one step at a time)."""
+    import scipy.linalg
+    A, B, C, D = (np.asarray(M, dtype=float) for M in (sys.A, sys.B, sys.C, sys.D))
+    n, m = A.shape[0], B.shape[1]
+    E = scipy.linalg.expm(np.block([[A, B], [np.zeros((m, n + m))]]) * (t[1] - t[0]))
+    Phi, Gam = E[:n, :n], E[:n, n:]
+    x, X = np.zeros(n), []
+    with np.errstate(over="ignore", invalid="ignore"):
+        for k in range(t.size):
+            X.append(x)
+            x = Phi @ x + Gam @ u[:, k]
+        return C @ np.array(X).reshape(t.size, n).T + D @ u
+
+
+@pytest.mark.parametrize("step", [True, False])
+def test_many_systems_side_by_side_are_each_the_one_step_recursion(step):
+    """simulate_many over systems of orders 0 to 6 (stable, unstable, overflowing to inf and NaN), in
+    chunks smaller than each order's group: every response is, bit for bit, its own written-out
+    recursion, and the one-state ones equal the closed form (b / a)(1 - exp(-a t)) of a step."""
+    from replication.analysis.timeresp import simulate_many
+    rng = np.random.default_rng(11)
+    t = np.linspace(0.0, 6.0, 401)
+    u = (np.vstack([np.full_like(t, 0.7), np.full_like(t, -0.2)]) if step
+         else np.vstack([np.sin(t), t]))
+    systems, first_order = [], []
+    for i, (n, shift) in enumerate([(3, -1.0), (0, 0.0), (1, -2.5), (3, 0.4), (6, -0.3), (1, -0.5), (3, 150.0),
+                                    (6, -2.0), (3, -0.1), (1, 0.8)]):
+        if n == 0:
+            systems.append(control.ss([], [], [], rng.standard_normal((2, 2))))
+            continue
+        A = rng.standard_normal((n, n))
+        A = A - (np.linalg.eigvals(A).real.max() - shift) * np.eye(n)
+        systems.append(control.ss(A, rng.standard_normal((n, 2)), rng.standard_normal((2, n)),
+                                  rng.standard_normal((2, 2))))
+        if n == 1:
+            first_order.append(i)
+    got = simulate_many(systems, t, u, chunk=2)
+    assert len(got) == len(systems)
+    for sys, y in zip(systems, got):
+        assert np.array_equal(y, _zoh_recursion(sys, t, u), equal_nan=True)
+    assert not np.isfinite(got[6][:, -1]).any()         # e^(150 t): inf and NaN, as the recursion
+    if step:
+        for i in first_order:
+            sys = systems[i]
+            a, b = -sys.A[0, 0], sys.B[0] @ u[:, 0]
+            x = b / a * (1 - np.exp(-a * t))
+            expected = np.outer(sys.C[:, 0], x) + (sys.D @ u[:, :1])
+            assert np.allclose(got[i], expected, rtol=1e-10, atol=1e-12)
+
+
+def test_responses_of_many_plants_are_each_plants_responses():
+    """responses_many on several loop plants and two grids gives what responses gives for each plant
+    and grid alone, bit for bit (a plant's response does not depend on its neighbours)."""
+    from replication.analysis.timeresp import responses, responses_many
+    rng = np.random.default_rng(5)
+    plants = []
+    for _ in range(4):
+        n = 4
+        A = rng.standard_normal((n, n))
+        A = A - (np.linalg.eigvals(A).real.max() + 0.5) * np.eye(n)
+        plants.append(control.ss(A, rng.standard_normal((n, 2)), rng.standard_normal((2, n)), np.zeros((2, 2))))
+    K = control.ss([[-3.0]], [[1.0, 0.5]], [[0.4], [0.1]], [[0.8, 0.0], [0.0, 0.2]])
+    grids = [np.linspace(0.0, 4.0, 201), np.linspace(0.0, 1.0, 301)]
+    many = responses_many(plants, K, 0.61, grids)
+    for G, per_grid in zip(plants, many):
+        for t, got in zip(grids, per_grid):
+            one = responses(G, K, 0.61, t)
+            assert got[0] == one[0]
+            for a, b in zip(got[1:], one[1:]):
+                assert np.array_equal(a, b, equal_nan=True)

@@ -67,7 +67,23 @@ def simulate(sys, t, u):
     numpy.ndarray
         Outputs (outputs, time).
     """
-    sys = control.ss(sys)
+    return simulate_many([sys], t, u)[0]
+
+
+def simulate_many(systems, t, u, chunk=64):
+    """:func:`simulate` of each of ``systems`` for the same inputs ``u`` (inputs, time) on ``t``.
+
+    For a constant input (a step) the state recursions of systems of one order run side by side,
+    ``chunk`` at a time: one stacked matrix-vector product per time step instead of one per system
+    and step (the per-step call overhead was the whole cost of a Monte Carlo of small loops). Each
+    system's arithmetic is that of one alone (the stacked product is the same BLAS matrix-vector
+    product per system), so each response is bit for bit :func:`simulate`'s.
+
+    Returns
+    -------
+    list of numpy.ndarray
+        Outputs (outputs, time) of each system, in order.
+    """
     t = np.asarray(t, dtype=float)
     u = np.atleast_2d(np.asarray(u, dtype=float))
     if u.shape[1] != t.size:
@@ -75,32 +91,52 @@ def simulate(sys, t, u):
     dt = np.diff(t)
     if not np.allclose(dt, dt[0], rtol=1e-9, atol=0):
         raise ValueError("simulate: expected a uniform time grid")
-    A, B, C, D = (np.asarray(M, dtype=float) for M in (sys.A, sys.B, sys.C, sys.D))
-    n, m = A.shape[0], B.shape[1]
-    E = scipy.linalg.expm(np.block([[A, B], [np.zeros((m, n + m))]]) * dt[0])
-    Phi, Gam = E[:n, :n], E[:n, n:]
+    mats = []
+    for sys in systems:
+        sys = control.ss(sys)
+        A, B, C, D = (np.asarray(M, dtype=float) for M in (sys.A, sys.B, sys.C, sys.D))
+        n, m = A.shape[0], B.shape[1]
+        E = scipy.linalg.expm(np.block([[A, B], [np.zeros((m, n + m))]]) * dt[0])
+        mats.append((E[:n, :n], E[:n, n:], C, D))
+    out = [None] * len(mats)
+    constant = t.size > 1 and bool(np.all(u == u[:, :1]))
     with np.errstate(over="ignore", invalid="ignore"):
-        if t.size > 1 and n and np.all(u == u[:, :1]):
-            X = _constant_input_states(Phi, Gam @ u[:, 0], t.size)
-        else:
+        if constant:
+            by_order = {}
+            for i, (Phi, _, _, _) in enumerate(mats):
+                if Phi.shape[0]:
+                    by_order.setdefault(Phi.shape[0], []).append(i)
+            for idx in by_order.values():
+                for j in range(0, len(idx), chunk):
+                    part = idx[j:j + chunk]
+                    X = _constant_input_states(np.stack([mats[i][0] for i in part]),
+                                               np.stack([mats[i][1] @ u[:, 0] for i in part]), t.size)
+                    for i, Xi in zip(part, X):
+                        out[i] = mats[i][2] @ Xi.T + mats[i][3] @ u
+        for i, (Phi, Gam, C, D) in enumerate(mats):
+            if out[i] is not None:
+                continue
+            n = Phi.shape[0]
             x = np.zeros(n)
             X = np.empty((t.size, n))
             for k in range(t.size):
                 X[k] = x
                 x = Phi @ x + Gam @ u[:, k]
-        return C @ X.T + D @ u
+            out[i] = C @ X.T + D @ u
+    return out
 
 
 def _constant_input_states(Phi, g, N):
-    """States x_0 = 0, x_{k+1} = Phi x_k + g for k < N (rows): the recursion of :func:`simulate` for
-    a constant input, with Gamma u formed once (it is the same product at every step) and each step
-    written in place, the same arithmetic in the same order."""
-    n = Phi.shape[0]
-    X = np.empty((N, n))
-    X[0] = 0.0
+    """States x_0 = 0, x_{k+1} = Phi x_k + g for k < N of a stack of systems: Phi (m, n, n), g (m, n);
+    returns (m, N, n). The recursion of :func:`simulate` for a constant input, with Gamma u formed once
+    (it is the same product at every step) and each step written in place; the stacked product is,
+    system by system, the matrix-vector product of one system alone."""
+    m, n = g.shape
+    X = np.empty((m, N, n))
+    X[:, 0] = 0.0
     for k in range(N - 1):
-        np.dot(Phi, X[k], out=X[k + 1])
-        X[k + 1] += g
+        np.matmul(Phi, X[:, k, :, None], out=X[:, k + 1, :, None])
+        X[:, k + 1] += g
     return X
 
 
@@ -133,10 +169,21 @@ def responses(G_loop, K, theta_d, t):
         ``stable`` from the closed-loop poles; theta [rad], y(l) [m] and tau = u_1 + u_2 [N m]
         on ``t``.
     """
-    maps = closed_loop_maps(G_loop, K)
-    stable = stability_class(closed_loop_poles(G_loop, K)) == "stable"
-    u = np.vstack([np.full_like(t, theta_d), np.zeros_like(t)])
-    with np.errstate(all="ignore"):
-        y = simulate(maps["T"], t, u)
-        tau = np.sum(simulate(maps["KS"], t, u), axis=0)
-    return stable, y[0], y[1], tau
+    return responses_many([G_loop], K, theta_d, [t])[0][0]
+
+
+def responses_many(G_loops, K, theta_d, grids):
+    """:func:`responses` of each loop plant of ``G_loops`` with one controller, on each time grid of
+    ``grids``: ``out[i][j]`` is ``responses(G_loops[i], K, theta_d, grids[j])``, bit for bit (the
+    closed loops are built once per plant and simulated side by side, :func:`simulate_many`)."""
+    maps = [closed_loop_maps(G, K) for G in G_loops]
+    stable = [stability_class(closed_loop_poles(G, K)) == "stable" for G in G_loops]
+    out = [[None] * len(grids) for _ in G_loops]
+    for j, t in enumerate(grids):
+        u = np.vstack([np.full_like(t, theta_d), np.zeros_like(t)])
+        with np.errstate(all="ignore"):
+            ys = simulate_many([m["T"] for m in maps], t, u)
+            us = simulate_many([m["KS"] for m in maps], t, u)
+        for i, (y, uu) in enumerate(zip(ys, us)):
+            out[i][j] = (stable[i], y[0], y[1], np.sum(uu, axis=0))
+    return out

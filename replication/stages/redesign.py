@@ -27,7 +27,7 @@ from ..analysis.frequency import weight_limit
 from ..analysis.loops import closed_loop_poles
 from ..analysis.redesign import (MU_METHOD, closed_loop_mu, design_problem, loop_controller, neglected_mode_cover,
                                  np_design)
-from ..analysis.timeresp import responses, step_metrics, time_grid
+from ..analysis.timeresp import responses_many, step_metrics, time_grid
 from ..analysis.uncertain_loops import closed_loop
 from ..claims.registry import entry
 from ..model.arm import CORNER_NAMES
@@ -165,29 +165,32 @@ def _step(pr, G, K_loop):
     """The 35 deg step on the horizon grid (metrics, curves) and the peak |tau| over it and over a fine
     grid of the first ``torque_window`` seconds (the ZOH simulation is exact at the samples, and a
     controller's fast modes make the torque peak between the horizon grid's samples)."""
-    stable, theta, tip, tau = responses(G, K_loop, pr.theta_d, pr.t)
-    m = step_metrics(pr.t, theta, pr.theta_d, stable)
-    with np.errstate(all="ignore"):
-        fine = responses(G, K_loop, pr.theta_d, pr.t_fine)[3]
-    peak = float(max(np.max(np.abs(tau)), np.max(np.abs(fine))))
-    return stable, theta, tip, tau, m, peak
+    return _steps(pr, [G], K_loop)[0]
+
+
+def _steps(pr, Gs, K_loop):
+    """:func:`_step` of each plant of ``Gs`` (simulated side by side: :func:`responses_many`)."""
+    out = []
+    for (stable, theta, tip, tau), (_, _, _, fine) in responses_many(Gs, K_loop, pr.theta_d, [pr.t, pr.t_fine]):
+        m = step_metrics(pr.t, theta, pr.theta_d, stable)
+        peak = float(max(np.max(np.abs(tau)), np.max(np.abs(fine))))
+        out.append((stable, theta, tip, tau, m, peak))
+    return out
 
 
 def _montecarlo(pr, K_loop):
     """Seeded uniform draws of the physical box on the three-mode arm: (n, stable, spec met, worst max Re p)."""
     draws = _draws(pr.rd["montecarlo"], pr.rd["seed"] + 1)
-    n_stable = n_spec = 0
     worst = -np.inf
+    stable = []
     for d in draws:
         G = arm_outputs(arm_at(pr.arm3, pr.box, d))
         p = closed_loop_poles(G, K_loop)
         worst = max(worst, float(np.max(p.real)))
-        if stability_class(p) != "stable":
-            continue
-        n_stable += 1
-        m, peak = _step(pr, G, K_loop)[4:]
-        n_spec += _spec_met(m, pr) and peak <= pr.rd["torque_budget"]
-    return len(draws), n_stable, n_spec, worst
+        if stability_class(p) == "stable":
+            stable.append(G)
+    n_spec = sum(_spec_met(m, pr) and peak <= pr.rd["torque_budget"] for *_, m, peak in _steps(pr, stable, K_loop))
+    return len(draws), len(stable), n_spec, worst
 
 
 def _row(design, quantity, value, unit="", evidence=""):
@@ -260,9 +263,9 @@ def verify(pr, design, K_loop, prob=None, omega=None, order_note=""):
                      f"peak |tau| {peak:.4g} N m (fine grid) against {pr.rd['torque_budget']:g} N m"))
     worst = stable_worst = None
     n_unstable = 0
-    for d in _corners():
-        G = arm_outputs(arm_at(pr.arm3, pr.box, d))
-        st, th, tp, ta, mm, pk = _step(pr, G, K_loop)
+    corners = list(_corners())
+    steps = _steps(pr, [arm_outputs(arm_at(pr.arm3, pr.box, d)) for d in corners], K_loop)
+    for d, (st, th, tp, ta, mm, pk) in zip(corners, steps):
         n_unstable += not st
         key = (not st, mm.overshoot if st else np.inf, pk if st else np.inf)
         if worst is None or key > worst[0]:
