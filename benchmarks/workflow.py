@@ -1,11 +1,15 @@
 """Workflow speed (issue 12): cold, no-op and incremental runs, per-rule times, profiles, imports.
 
     python benchmarks/workflow.py [--label NAME] [--repeat 3] [--cores 2] [--configfile FILE]
-                                  [--repo CHECKOUT] [--profile] [--imports] [--out benchmarks/workflow.json]
+                                  [--repo CHECKOUT] [--python INTERPRETER] [--profile] [--imports]
+                                  [--out benchmarks/workflow.json]
 
 Each run is ``python -m replication.cli --cores N`` in a fresh temporary folder holding only the
 configuration, with the package and the Snakefile of ``--repo`` (default: this checkout; another
-checkout, e.g. a ``git worktree`` of an earlier commit, measures "before" on the same machine):
+checkout, e.g. a ``git worktree`` of an earlier commit, measures "before" on the same machine), run
+by ``--python`` (default: this interpreter; another environment's, e.g. one made by the README's
+``pip install -e .`` alone, measures what a user's install pays: Snakemake imports every installed
+executor plugin when it starts, and the test extras install the SLURM one):
 
 - **cold**: a full replication from nothing, ``--repeat`` times, each in its own folder;
 - **no-op**: a rerun of a finished folder (nothing to be done), ``--repeat`` times;
@@ -52,9 +56,9 @@ def _env(repo):
     return env
 
 
-def run_workflow(repo, workdir, cores, *extra):
-    """One ``replicate`` run in ``workdir``: (seconds, jobs run, combined output)."""
-    cmd = [sys.executable, "-m", "replication.cli", "--cores", str(cores), *extra]
+def run_workflow(repo, workdir, cores, *extra, python=sys.executable):
+    """One ``replicate`` run in ``workdir`` by interpreter ``python``: (seconds, jobs run, combined output)."""
+    cmd = [str(python), "-m", "replication.cli", "--cores", str(cores), *extra]
     t = time.perf_counter()
     p = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, env=_env(repo))
     dt = time.perf_counter() - t
@@ -83,14 +87,24 @@ def fresh(tmp, name, configfile):
     return d
 
 
-def measure(repo, configfile, cores, repeat):
+def executor_plugins(python):
+    """The Snakemake executor plugins installed for interpreter ``python`` (Snakemake imports each at start)."""
+    code = ("import pkgutil; print(' '.join(sorted(m.name for m in pkgutil.iter_modules() "
+            "if m.name.startswith('snakemake_executor_plugin_'))))")
+    p = subprocess.run([str(python), "-c", code], capture_output=True, text=True)
+    if p.returncode != 0:
+        raise RuntimeError(f"--python {python}: cannot run it ({p.stderr.strip()[-300:]})")
+    return p.stdout.split()
+
+
+def measure(repo, configfile, cores, repeat, python=sys.executable):
     """Cold, no-op and incremental runs (``repeat`` each)."""
     rec = {"cold_s": [], "noop_s": [], "incremental_s": [], "rules": {}}
     with tempfile.TemporaryDirectory(prefix="bench-workflow-") as tmp:
         finished = None
         for i in range(repeat):
             d = fresh(tmp, f"cold{i}", configfile)
-            dt, jobs, _ = run_workflow(repo, d, cores)
+            dt, jobs, _ = run_workflow(repo, d, cores, python=python)
             rec["cold_s"].append(dt)
             rec["cold_jobs"] = len(jobs)
             for k, v in rule_times(d).items():
@@ -100,14 +114,14 @@ def measure(repo, configfile, cores, repeat):
             else:
                 shutil.rmtree(d)
         for i in range(repeat):
-            dt, jobs, out = run_workflow(repo, finished, cores)
+            dt, jobs, out = run_workflow(repo, finished, cores, python=python)
             rec["noop_s"].append(dt)
             rec["noop_jobs"] = sorted(set(jobs))
             rec["noop_nothing_to_do"] = "Nothing to be done" in out
         for i in range(repeat):
             d = Path(tmp) / f"inc{i}"
             shutil.copytree(finished, d, symlinks=True)
-            dt, jobs, _ = run_workflow(repo, d, cores, "--config", "weights.W_u=2.0")
+            dt, jobs, _ = run_workflow(repo, d, cores, "--config", "weights.W_u=2.0", python=python)
             rec["incremental_s"].append(dt)
             rec["incremental_jobs"] = sorted(set(jobs))
             shutil.rmtree(d)
@@ -230,8 +244,11 @@ def render(records):
            "in fresh folders (see the script's docstring). Goals: cold <= 20 s, no-op <= 1.5 s.", ""]
     for lb in labels:
         r = records[lb]
+        plugins = r.get("executor_plugins")
+        env = ("" if plugins is None else
+               f"; Snakemake executor plugins installed: {', '.join(plugins) if plugins else 'none'}")
         out.append(f"- **{lb}**: commit `{r['commit']}`, config `{r['configfile']}`, {r['repeat']} runs each, "
-                   f"recorded {r['recorded']}; {r['machine']}")
+                   f"recorded {r['recorded']}; {r['machine']}{env}")
     out += ["", "| run | " + " | ".join(labels) + " |", "| --- |" + " ---: |" * len(labels)]
 
     def cell(r, k):
@@ -274,6 +291,8 @@ def main(argv=None):
     ap.add_argument("--cores", type=int, default=2)
     ap.add_argument("--repo", type=Path, default=HERE.parent)
     ap.add_argument("--configfile", type=Path, default=None)
+    ap.add_argument("--python", type=Path, default=Path(sys.executable),
+                    help="interpreter (environment) that runs the workflow")
     ap.add_argument("--profile", action="store_true", help="cProfile every job (one extra cold run)")
     ap.add_argument("--imports", action="store_true", help="python -X importtime of every job script")
     ap.add_argument("--no-runs", action="store_true", help="skip the cold/no-op/incremental runs")
@@ -288,6 +307,8 @@ def main(argv=None):
         ap.error(f"--repo: expected a checkout with a Snakefile, got {repo}")
     if not configfile.is_file():
         ap.error(f"--configfile: no such file {configfile}")
+    if not ns.python.is_file():
+        ap.error(f"--python: expected an interpreter, got {ns.python} (no such file)")
     records = json.loads(ns.out.read_text()) if ns.out.is_file() else {}
     now = f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC"
     rec = records.get(ns.label, {}) if ns.no_runs else {}
@@ -297,8 +318,8 @@ def main(argv=None):
         ns.out.write_text(json.dumps(records, indent=1) + "\n")
     if not ns.no_runs:
         rec.update({"commit": git_head(repo), "configfile": configfile.name, "repeat": ns.repeat,
-                    "recorded": now, "machine": machine()})
-        rec.update(measure(repo, configfile, ns.cores, ns.repeat))
+                    "recorded": now, "machine": machine(), "executor_plugins": executor_plugins(ns.python)})
+        rec.update(measure(repo, configfile, ns.cores, ns.repeat, python=ns.python))
         save()
     if ns.imports:
         rec["imports"] = import_times(repo, HERE / "profiles", ns.label)
