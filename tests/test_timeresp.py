@@ -40,7 +40,6 @@ def test_step_input_path_is_the_one_step_recursion(shift, monkeypatch):
     """A constant input takes simulate's step path; it must give, bit for bit, the ZOH recursion
     x_{k+1} = Phi x_k + Gamma u_k written out here (stable, unstable, and overflowing to inf and
     NaN alike), and a one-state system's samples must equal the closed form (b / a)(1 - exp(-a t))."""
-    import scipy.linalg
     from replication.analysis import timeresp
     taken = []
     step_path = timeresp._constant_input_states
@@ -52,14 +51,8 @@ def test_step_input_path_is_the_one_step_recursion(shift, monkeypatch):
     B, C, D = rng.standard_normal((n, 2)), rng.standard_normal((3, n)), rng.standard_normal((3, 2))
     t = np.linspace(0.0, 8.0, 801)
     u = np.vstack([np.full_like(t, 0.7), np.full_like(t, -0.2)])
-    E = scipy.linalg.expm(np.block([[A, B], [np.zeros((2, n + 2))]]) * t[1])
-    Phi, Gam = E[:n, :n], E[:n, n:]
-    x, X = np.zeros(n), []
+    expected = _zoh_recursion(control.ss(A, B, C, D), t, u)
     with np.errstate(over="ignore", invalid="ignore"):
-        for k in range(t.size):
-            X.append(x)
-            x = Phi @ x + Gam @ u[:, k]
-        expected = C @ np.array(X).T + D @ u
         got = simulate(control.ss(A, B, C, D), t, u)
     assert taken == [1]                                # the step path ran
     assert np.array_equal(got, expected, equal_nan=True)
