@@ -79,11 +79,16 @@ def _zoh_recursion(sys, t, u):
 
 
 @pytest.mark.parametrize("step", [True, False])
-def test_many_systems_side_by_side_are_each_the_one_step_recursion(step):
+def test_many_systems_side_by_side_are_each_the_one_step_recursion(step, monkeypatch):
     """simulate_many over systems of orders 0 to 6 (stable, unstable, overflowing to inf and NaN), in
-    chunks smaller than each order's group: every response is, bit for bit, its own written-out
-    recursion, and the one-state ones equal the closed form (b / a)(1 - exp(-a t)) of a step."""
+    chunks of 2 (the groups of orders 1 and 3 span two chunks): every response is, bit for bit, its own
+    written-out recursion, and the one-state ones equal the closed form (b / a)(1 - exp(-a t)) of a
+    step. A step takes the stacked path once per chunk; another input never does."""
+    from replication.analysis import timeresp
     from replication.analysis.timeresp import simulate_many
+    chunks = []
+    stacked = timeresp._constant_input_states
+    monkeypatch.setattr(timeresp, "_constant_input_states", lambda Phi, g, N: chunks.append(len(g)) or stacked(Phi, g, N))
     rng = np.random.default_rng(11)
     t = np.linspace(0.0, 6.0, 401)
     u = (np.vstack([np.full_like(t, 0.7), np.full_like(t, -0.2)]) if step
@@ -101,6 +106,7 @@ def test_many_systems_side_by_side_are_each_the_one_step_recursion(step):
         if n == 1:
             first_order.append(i)
     got = simulate_many(systems, t, u, chunk=2)
+    assert sorted(chunks) == ([1, 2, 2, 2, 2] if step else [])        # orders 1: 3 systems, 3: 4, 6: 2
     assert len(got) == len(systems)
     for sys, y in zip(systems, got):
         assert np.array_equal(y, _zoh_recursion(sys, t, u), equal_nan=True)
@@ -114,23 +120,52 @@ def test_many_systems_side_by_side_are_each_the_one_step_recursion(step):
             assert np.allclose(got[i], expected, rtol=1e-10, atol=1e-12)
 
 
-def test_responses_of_many_plants_are_each_plants_responses():
-    """responses_many on several loop plants and two grids gives what responses gives for each plant
-    and grid alone, bit for bit (a plant's response does not depend on its neighbours)."""
+def test_responses_of_many_plants_are_each_plants_written_out_recursion():
+    """responses_many on plants of two orders, one of them unstable, on two grids and in chunks of one
+    plant: each (stable, theta, y_tip, tau) is, bit for bit, the written-out ZOH recursion of that
+    plant's closed loops T and KS (tau the sum of KS's two outputs), the stability flag is the closed
+    loop's, and no warning escapes (an unstable loop overflows)."""
+    import warnings
+    from replication.analysis.loops import closed_loop_maps, closed_loop_poles
     from replication.analysis.timeresp import responses, responses_many
-    rng = np.random.default_rng(5)
     plants = []
-    for _ in range(4):
-        n = 4
+    for seed, n, shift in ((5, 4, -0.5), (6, 2, -0.8), (1, 4, 25.0), (7, 4, -1.5)):
+        rng = np.random.default_rng(seed)
         A = rng.standard_normal((n, n))
-        A = A - (np.linalg.eigvals(A).real.max() + 0.5) * np.eye(n)
+        A = A - (np.linalg.eigvals(A).real.max() - shift) * np.eye(n)
         plants.append(control.ss(A, rng.standard_normal((n, 2)), rng.standard_normal((2, n)), np.zeros((2, 2))))
     K = control.ss([[-3.0]], [[1.0, 0.5]], [[0.4], [0.1]], [[0.8, 0.0], [0.0, 0.2]])
-    grids = [np.linspace(0.0, 4.0, 201), np.linspace(0.0, 1.0, 301)]
-    many = responses_many(plants, K, 0.61, grids)
+    grids = [np.linspace(0.0, 40.0, 401), np.linspace(0.0, 1.0, 301)]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        many = responses_many(plants, K, 0.61, grids, chunk=1)
+        one = responses(plants[2], K, 0.61, grids[0])
+    flags = []
     for G, per_grid in zip(plants, many):
-        for t, got in zip(grids, per_grid):
-            one = responses(G, K, 0.61, t)
-            assert got[0] == one[0]
-            for a, b in zip(got[1:], one[1:]):
+        maps = closed_loop_maps(G, K)
+        stable = bool(np.max(closed_loop_poles(G, K).real) < 0)
+        flags.append(stable)
+        for t, (st, theta, tip, tau) in zip(grids, per_grid):
+            u = np.vstack([np.full_like(t, 0.61), np.zeros_like(t)])
+            y = _zoh_recursion(maps["T"], t, u)
+            with np.errstate(all="ignore"):
+                tau_ref = np.sum(_zoh_recursion(maps["KS"], t, u), axis=0)
+            assert st == stable
+            for a, b in ((theta, y[0]), (tip, y[1]), (tau, tau_ref)):
                 assert np.array_equal(a, b, equal_nan=True)
+    assert flags == [True, True, False, True] and not np.isfinite(many[2][0][3][-1])   # it overflowed
+    # the guard matters: summing the unstable loop's torques unguarded warns (inf - inf)
+    with np.errstate(all="ignore"):
+        ks = _zoh_recursion(closed_loop_maps(plants[2], K)["KS"], grids[0],
+                            np.vstack([np.full_like(grids[0], 0.61), np.zeros_like(grids[0])]))
+    with pytest.warns(RuntimeWarning):
+        np.sum(ks, axis=0)
+    assert all(np.array_equal(a, b, equal_nan=True) for a, b in zip(one[1:], many[2][0][1:]))
+
+
+def test_simulate_many_rejects_a_bad_chunk():
+    from replication.analysis.timeresp import simulate_many
+    t = np.linspace(0.0, 1.0, 11)
+    for bad in (0, -3, 2.5):
+        with pytest.raises(ValueError, match=r"chunk: expected an integer >= 1"):
+            simulate_many([control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]])], t, np.ones((1, t.size)), chunk=bad)

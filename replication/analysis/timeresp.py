@@ -75,15 +75,34 @@ def simulate_many(systems, t, u, chunk=64):
 
     For a constant input (a step) the state recursions of systems of one order run side by side,
     ``chunk`` at a time: one stacked matrix-vector product per time step instead of one per system
-    and step (the per-step call overhead was the whole cost of a Monte Carlo of small loops). Each
-    system's arithmetic is that of one alone (the stacked product is the same BLAS matrix-vector
-    product per system), so each response is bit for bit :func:`simulate`'s.
+    and step (the per-step call overhead was the whole cost of a Monte Carlo of small loops). The
+    stacked product computes each system's product as one system alone does (one-state systems
+    aside, where a scalar product can leave states of -0.0 that the output map turns into +0.0), so
+    each system's outputs are bit for bit those of the one-step recursion of that system alone.
+
+    Parameters
+    ----------
+    systems : sequence of control.LTI
+        Systems with the same number of inputs.
+    t : array_like
+        Uniform time grid [s].
+    u : array_like
+        Inputs (inputs, time), the same for every system.
+    chunk : int
+        Systems of one order simulated together at most (memory: chunk x len(t) x order floats).
 
     Returns
     -------
     list of numpy.ndarray
         Outputs (outputs, time) of each system, in order.
+
+    Raises
+    ------
+    ValueError
+        If the inputs' shape does not match ``t``, ``t`` is not uniform, or ``chunk`` < 1.
     """
+    if int(chunk) != chunk or chunk < 1:
+        raise ValueError(f"simulate_many: chunk: expected an integer >= 1, got {chunk!r}")
     t = np.asarray(t, dtype=float)
     u = np.atleast_2d(np.asarray(u, dtype=float))
     if u.shape[1] != t.size:
@@ -172,18 +191,37 @@ def responses(G_loop, K, theta_d, t):
     return responses_many([G_loop], K, theta_d, [t])[0][0]
 
 
-def responses_many(G_loops, K, theta_d, grids):
-    """:func:`responses` of each loop plant of ``G_loops`` with one controller, on each time grid of
-    ``grids``: ``out[i][j]`` is ``responses(G_loops[i], K, theta_d, grids[j])``, bit for bit (the
-    closed loops are built once per plant and simulated side by side, :func:`simulate_many`)."""
+def responses_many(G_loops, K, theta_d, grids, chunk=64):
+    """:func:`responses` of each loop plant with one controller, on each of several time grids.
+
+    The closed loops are built once per plant and simulated side by side (:func:`simulate_many`).
+
+    Parameters
+    ----------
+    G_loops : sequence of control.LTI
+        Physical loop plants (as in :func:`responses`).
+    K : control.LTI
+        2 x 2 controller.
+    theta_d : float
+        Angle step [rad].
+    grids : sequence of numpy.ndarray
+        Uniform time grids [s].
+    chunk : int
+        Passed to :func:`simulate_many`.
+
+    Returns
+    -------
+    list of list of tuple
+        ``out[i][j]`` is ``responses(G_loops[i], K, theta_d, grids[j])``, bit for bit.
+    """
     maps = [closed_loop_maps(G, K) for G in G_loops]
     stable = [stability_class(closed_loop_poles(G, K)) == "stable" for G in G_loops]
     out = [[None] * len(grids) for _ in G_loops]
     for j, t in enumerate(grids):
         u = np.vstack([np.full_like(t, theta_d), np.zeros_like(t)])
         with np.errstate(all="ignore"):
-            ys = simulate_many([m["T"] for m in maps], t, u)
-            us = simulate_many([m["KS"] for m in maps], t, u)
-        for i, (y, uu) in enumerate(zip(ys, us)):
-            out[i][j] = (stable[i], y[0], y[1], np.sum(uu, axis=0))
+            ys = simulate_many([m["T"] for m in maps], t, u, chunk=chunk)
+            us = simulate_many([m["KS"] for m in maps], t, u, chunk=chunk)
+            for i, (y, uu) in enumerate(zip(ys, us)):
+                out[i][j] = (stable[i], y[0], y[1], np.sum(uu, axis=0))
     return out

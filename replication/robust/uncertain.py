@@ -888,6 +888,8 @@ def _close_delta(M, delta, k):
     ------
     UncertainError
         If the LFT is ill-posed there (see :func:`_close_delta_batch`).
+    numpy.linalg.LinAlgError
+        If ``delta`` is not finite.
     """
     if k == 0:
         return M.a, M.b, M.c, M.d
@@ -900,6 +902,23 @@ def _close_delta(M, delta, k):
 def _close_delta_batch(M, deltas, k, states_only=False):
     """F_u(M, diag(delta)) for each row ``delta`` of ``deltas`` (m, k), by stacked LAPACK calls.
 
+    Each well-posed row's A, B, C, D are bit for bit those of closing that row alone with the 2-D
+    products ``B_w @ diag(delta) @ Q`` (a product with a diagonal matrix is exact, and the stacked
+    products are the same BLAS products row by row). D_zw Delta is formed as ``D_zw * delta``, which
+    can hold -0.0 where ``D_zw @ diag(delta)`` holds +0.0: its eigenvalues, used only by the
+    well-posedness test, can then differ in the last bits.
+
+    Parameters
+    ----------
+    M : _SS
+        The LFT's realisation, Delta channels first (``k`` inputs w and ``k`` outputs z).
+    deltas : array_like, shape (m, k)
+        One value per Delta channel in each row (repeated parameters repeated).
+    k : int
+        Number of Delta channels.
+    states_only : bool
+        Close A only (B, C and D are not formed).
+
     Returns
     -------
     ok : numpy.ndarray of bool, shape (m,)
@@ -909,7 +928,12 @@ def _close_delta_batch(M, deltas, k, states_only=False):
         carry gains 1e9 and 1e-9).
     A, B, C, D : numpy.ndarray
         Stacks of the closed realisation at the well-posed rows only (``ok.sum()`` of them); B, C
-        and D are None when ``states_only``.
+        and D are None when ``states_only``. With k = 0 they are read-only views of M's matrices.
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        If a delta is not finite (the eigenvalues of D_zw Delta are undefined).
     """
     V = np.asarray(deltas, dtype=float)
     m = V.shape[0]

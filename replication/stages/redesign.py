@@ -189,7 +189,10 @@ def _montecarlo(pr, K_loop):
         worst = max(worst, float(np.max(p.real)))
         if stability_class(p) == "stable":
             stable.append(G)
-    n_spec = sum(_spec_met(m, pr) and peak <= pr.rd["torque_budget"] for *_, m, peak in _steps(pr, stable, K_loop))
+    n_spec = 0
+    for i in range(0, len(stable), 64):        # 64 plants at a time: their responses are dropped at once
+        n_spec += sum(_spec_met(m, pr) and peak <= pr.rd["torque_budget"]
+                      for *_, m, peak in _steps(pr, stable[i:i + 64], K_loop))
     return len(draws), len(stable), n_spec, worst
 
 

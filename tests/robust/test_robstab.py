@@ -449,12 +449,20 @@ def _random_uncertain(seed):
     return utf([1.0], [1.0, a, b, a * c, 1.0]), (lambda v: [1.0, v["a"], v["b"], v["a"] * v["c"], 1.0])
 
 
+def _written_out_a(M, delta, k):
+    """A of F_u(M, diag(delta)) by 2-D products, one delta at a time (the closing the batch replaced)."""
+    Dl = np.diag(delta)
+    n = M.a.shape[0]
+    Q = np.linalg.solve(np.eye(k) - M.d[:k, :k] @ Dl, np.hstack([M.c[:k], M.d[:k, k:]]))
+    return M.a + M.b[:, :k] @ Dl @ Q[:, :n]
+
+
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_batched_abscissa_is_the_substituted_systems_abscissa(seed):
     """The search's stacked abscissa at each delta equals the largest real part of the roots of the
     characteristic polynomial with the values substituted (numpy's roots: independent of the LFT),
     and equals, bit for bit, the abscissa of the LFT closed at that delta alone (a row does not
-    depend on its neighbours in the stack)."""
+    depend on its neighbours in the stack) and of the closing written out with 2-D products."""
     from replication.robust.robstab import _Abscissa, _abscissa
     from replication.robust.uncertain import _close_delta
     usys, poly = _random_uncertain(seed)
@@ -466,6 +474,8 @@ def test_batched_abscissa_is_the_substituted_systems_abscissa(seed):
     got = absc.batch(D)
     one = np.array([np.linalg.eigvals(_close_delta(U.M, np.repeat(d, counts), U.nw)[0]).real.max() for d in D])
     assert np.array_equal(got, one)
+    written = np.array([np.linalg.eigvals(_written_out_a(U.M, np.repeat(d, counts), U.nw)).real.max() for d in D])
+    assert np.array_equal(got, written)
     assert np.array_equal(got, [_abscissa(U.M, U.nw, U.blocks, d) for d in D])
     assert np.array_equal(got, [absc(d) for d in D])
     for d, g in zip(D, got):

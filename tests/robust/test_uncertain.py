@@ -489,6 +489,49 @@ def test_batched_closing_equals_the_substituted_systems_row_by_row():
         assert all(np.array_equal(x, y) for x, y in zip(one, (A[i], B[i], C[i], DD[i])))
 
 
+def _close_2d(M, delta, k):
+    """F_u(M, diag(delta)) written out with 2-D products, one delta at a time (the closing the batched
+    one replaced)."""
+    Dl = np.diag(delta)
+    Dzw, Dzu, Dyw, Dyu = M.d[:k, :k], M.d[:k, k:], M.d[k:, :k], M.d[k:, k:]
+    Q = np.linalg.solve(np.eye(k) - Dzw @ Dl, np.hstack([M.c[:k], Dzu]))
+    n = M.a.shape[0]
+    Bw, Cy = M.b[:, :k], M.c[k:]
+    return (M.a + Bw @ Dl @ Q[:, :n], M.b[:, k:] + Bw @ Dl @ Q[:, n:], Cy + Dyw @ Dl @ Q[:, :n],
+            Dyu + Dyw @ Dl @ Q[:, n:])
+
+
+def test_batched_closing_is_bit_for_bit_the_written_out_closing():
+    """On random LFTs (0 to 5 states, 1 to 6 channels, zeros among the entries and the deltas) every
+    row of the stacked closing equals, bit for bit, the 2-D products written out for that delta."""
+    from replication.robust.uncertain import _SS, _close_delta_batch
+    rng = np.random.default_rng(21)
+    for _ in range(300):
+        n, k, m, p = (int(x) for x in rng.integers([0, 1, 1, 1], [6, 7, 4, 4]))
+        sparse = lambda *shape: rng.standard_normal(shape) * (rng.random(shape) < 0.7)
+        M = _SS(sparse(n, n), sparse(n, k + m), sparse(k + p, n), 0.3 * sparse(k + p, k + m))
+        V = rng.uniform(-1.5, 1.5, (5, k)) * (rng.random((5, k)) < 0.8)
+        ok, A, B, C, D = _close_delta_batch(M, V, k)
+        assert ok.all()
+        for i, v in enumerate(V):
+            ref = _close_2d(M, v, k)
+            assert all(np.array_equal(x, y) for x, y in zip((A[i], B[i], C[i], D[i]), ref))
+
+
+def test_batched_closing_edge_cases():
+    """No Delta channels: every row is M itself; no rows: empty stacks; every row ill-posed: empty
+    stacks and no error."""
+    from replication.robust.uncertain import _SS, _close_delta_batch
+    M = _SS(np.array([[-1.0]]), np.array([[1.0, 2.0]]), np.array([[1.0], [3.0]]), np.array([[0.5, 0.0], [0.0, 1.0]]))
+    ok, A, B, C, D = _close_delta_batch(M, np.zeros((3, 0)), 0)
+    assert ok.tolist() == [True] * 3 and all(np.array_equal(X[i], Y) for X, Y in zip((A, B, C, D), (M.a, M.b, M.c, M.d))
+                                             for i in range(3))
+    ok, A, B, C, D = _close_delta_batch(M, np.zeros((0, 1)), 1)
+    assert ok.shape == (0,) and A.shape == (0, 1, 1) and D.shape == (0, 1, 1)
+    ok, A, B, C, D = _close_delta_batch(M, np.full((2, 1), 2.0), 1)     # D_zw delta = 0.5 * 2 = 1: singular
+    assert ok.tolist() == [False, False] and A.shape[0] == B.shape[0] == 0
+
+
 def test_batched_closing_flags_exactly_the_ill_posed_rows():
     """c / (2 - c) with c in [0.5, 1.5]: its LFT is singular at c = 2 (delta = 2) only; the stack keeps
     the well-posed rows, and closing that row alone raises."""
