@@ -10,7 +10,8 @@ import json
 from pathlib import Path
 
 
-def _manifest_path(path):
+def manifest_path(path):
+    """Where the manifest of the table at ``path`` is kept: ``.<name>.manifest.json`` beside it."""
     path = Path(path)
     return path.with_name(f".{path.name}.manifest.json")
 
@@ -26,7 +27,7 @@ def table_problem(path, require_manifest=True):
     path = Path(path)
     if not path.is_file():
         return "missing"
-    mpath = _manifest_path(path)
+    mpath = manifest_path(path)
     try:
         manifest = json.loads(mpath.read_text())
     except FileNotFoundError:
@@ -53,4 +54,4 @@ def damaged_tables(results):
 def remove_table(path):
     """Delete a table and its manifest (so that the workflow rebuilds it)."""
     Path(path).unlink(missing_ok=True)
-    _manifest_path(path).unlink(missing_ok=True)
+    manifest_path(path).unlink(missing_ok=True)

@@ -17,7 +17,7 @@ import pandas as pd
 from .claims.readings import ALL_AXES, ANY, _fmt
 from .errors import TableError
 from .files import atomic_write
-from .manifests import _manifest_path, table_problem
+from .manifests import manifest_path, table_problem
 
 QUANTITY_COLUMNS = ("quantity", "index") + ALL_AXES + ("value", "text", "evidence")
 
@@ -137,7 +137,7 @@ def write_table(df, path):
             df.to_csv(fh, index=False, float_format="%.12g")
         digest = hashlib.sha256(Path(tmp).read_bytes()).hexdigest()
     manifest = {"rows": int(len(df)), "columns": [str(c) for c in df.columns], "sha256": digest}
-    with atomic_write(_manifest_path(path)) as tmp:
+    with atomic_write(manifest_path(path)) as tmp:
         Path(tmp).write_text(json.dumps(manifest) + "\n")
 
 
@@ -147,7 +147,7 @@ def write_json(record, path):
         Path(tmp).write_text(json.dumps(record, indent=1, allow_nan=False) + "\n")
         digest = hashlib.sha256(Path(tmp).read_bytes()).hexdigest()
     manifest = {"rows": len(record), "columns": sorted(record), "sha256": digest}
-    with atomic_write(_manifest_path(path)) as tmp:
+    with atomic_write(manifest_path(path)) as tmp:
         Path(tmp).write_text(json.dumps(manifest) + "\n")
 
 

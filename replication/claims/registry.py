@@ -13,6 +13,7 @@ from pathlib import Path
 
 import yaml
 
+from ..config import SAFE_LOADER
 from ..errors import RegistryError
 
 REGISTRY_PATH = Path(__file__).resolve().parent.parent / "registry.yaml"
@@ -206,15 +207,10 @@ def parse_registry(text, source="<registry>"):
                             lambda key, line, first: _fail(key, line, f"duplicate id (first at line {first})"))
 
 
-#: libyaml's safe loader where PyYAML has it (the registry parses in 20 ms instead of 280 ms, in every
-#: job that reads it), else the pure-Python one: both build the same data.
-_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
-
-
 def _yaml_with_lines(text, source):
     """The YAML node tree (for line numbers) and the data of ``text``."""
     try:
-        return yaml.compose(text, Loader=_LOADER), yaml.load(text, Loader=_LOADER)  # noqa: S506 - a safe loader
+        return yaml.compose(text, Loader=SAFE_LOADER), yaml.load(text, Loader=SAFE_LOADER)  # noqa: S506 - a safe loader
     except yaml.YAMLError as exc:
         raise RegistryError(f"{source}: not valid YAML: {exc}".replace("\n", " ")) from None
 
