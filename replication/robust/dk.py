@@ -4,7 +4,10 @@ Each iteration: K-step (H-infinity synthesis on the D-scaled plant), mu
 analysis of the unscaled closed loop N = F_L(P, K) on a frequency grid,
 D-scale fit (stable, minimum-phase, biproper, order chosen by fit quality),
 new scaled plant. The loop stops when the peak of the mu upper bound stops
-improving and returns the best iterate.
+improving by more than a relative tolerance (MATLAB's ``TolPerf``) and returns the best
+iterate; an iterate counts as better only when its peak is lower by more than that tolerance,
+so a difference that rounding could reverse never decides which controller is kept, and the
+loop has converged when ``patience`` iterations in a row bring no such improvement.
 """
 
 import time
@@ -50,6 +53,12 @@ class MusynResult:
     best_iteration : int
     stopped : str
         Why the loop ended early (a failed K-step on a D-scaled plant), or "".
+    converged : bool
+        Whether the iteration stopped at a stationary point: ``patience`` iterations in a row lowered
+        the best peak by at most ``tol_perf`` (or the structure has one block, where the K-step is the
+        answer). False when it stopped at ``max_iter`` or on a failed K-step before that.
+    tol_perf : float
+        The relative tolerance of the iterate comparison.
     """
 
     K: control.StateSpace
@@ -62,6 +71,8 @@ class MusynResult:
     omega: np.ndarray
     best_iteration: int
     stopped: str = ""
+    converged: bool = False
+    tol_perf: float = 0.01
 
 
 def _diag(systems):
@@ -128,8 +139,28 @@ def _analyse(P, K, nmeas, ncon, blk, omega, method="auto"):
     return CL, mu, pk
 
 
-def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, min_improvement=1e-3,
-          verbose=True, hinf_options=None, K0=None, d_band=None, mu_method="auto"):
+#: Back-offs (multiples of ``gamma_backoff``) a K-step tries in turn when SB10FD's controller does not
+#: verify next to the optimum (capped at 1: twice the optimum).
+BACKOFF_STEPS = (1.0, 5.0, 25.0)
+
+
+def _kstep(PD, nmeas, ncon, opts):
+    """:func:`hinfsyn` at the back-off of ``opts``; if no controller verifies within 0.2 % of it
+    (RuntimeError: SB10FD's near-optimal controllers are ill-conditioned), at 5 and 25 times that
+    back-off. An infeasible or ill-posed problem (HinfError) is not retried."""
+    base = opts.get("backoff", 0.0)
+    steps = [min(1.0, base * f) for f in BACKOFF_STEPS] if base > 0 else [0.0]
+    for k, b in enumerate(dict.fromkeys(steps)):
+        try:
+            return hinfsyn(PD, nmeas, ncon, **{**opts, "backoff": b})
+        except RuntimeError:
+            if k == len(dict.fromkeys(steps)) - 1:
+                raise
+
+
+def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, tol_perf=0.01,
+          verbose=True, hinf_options=None, K0=None, d_band=None, mu_method="auto", gamma_backoff=0.01,
+          patience=2):
     """Mu-synthesis by DK-iteration, like MATLAB's ``musyn``.
 
     Parameters
@@ -148,14 +179,27 @@ def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, 
     d_order_max : int
         Highest D-scale order tried; the smallest order whose fit is within
         ``fit_tol`` decades (max over omega, weighted to the mu peak) is used.
-    min_improvement : float
-        Stop when an iteration lowers the best peak by less than this fraction.
+    tol_perf : float
+        Relative tolerance of the iterate comparison (MATLAB ``musyn``'s TolPerf, default 0.01): an
+        iterate replaces the best one only when its peak mu is below (1 - tol_perf) times the best's;
+        otherwise the earlier iterate is kept (a tie goes to the earlier, and so usually lower-order,
+        controller). 0 < tol_perf < 1.
+    patience : int
+        Converged when this many iterations in a row do not improve on the best (default 2: one
+        iteration's D-scales can be poor and the next recover); at least 1.
+    gamma_backoff : float
+        Each K-step designs at (1 + gamma_backoff) times the optimal gamma of the D-scaled plant
+        (:func:`replication.robust.hinfsyn`'s ``backoff``; default 0.01, MATLAB ``hinfsyn``'s default
+        relative tolerance): the near-optimal central controller is decided by rounding, one percent
+        above the optimum it is a continuous function of the data. When no controller verifies there,
+        the K-step tries 5 and 25 times that back-off (:data:`BACKOFF_STEPS`) before it fails.
     verbose : bool
         Print one line per iteration.
     hinf_options : dict, optional
         Passed to :func:`replication.robust.hinfsyn` (default: gamma bracket
         rtol 1e-4 and verified-norm step 5e-4: each K-step designs at the bracket's
-        feasible end and steps up by 0.05 % only until its AB13DD norm verifies).
+        feasible end times (1 + ``gamma_backoff``) and steps up by 0.05 % only until its AB13DD
+        norm verifies).
     d_band : tuple of float, optional
         (lo, hi) [rad/s] band for the D-scales' poles and zeros (default: that of
         :func:`replication.robust.fitmag.fit_magnitude`, five e-folds beyond the grid).
@@ -171,6 +215,10 @@ def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, 
     -------
     MusynResult
     """
+    if not 0 < tol_perf < 1:
+        raise ValueError(f"musyn: tol_perf: expected 0 < tol_perf < 1, got {tol_perf}")
+    if not (isinstance(patience, (int, np.integer)) and patience >= 1):
+        raise ValueError(f"musyn: patience: expected an integer >= 1, got {patience!r}")
     structure = BlockStructure.from_blk(blk)
     if any(b.is_scalar and b.rows > 1 for b in structure.blocks):
         raise ValueError("musyn: repeated scalar blocks need full D-scales; expected full blocks "
@@ -183,8 +231,8 @@ def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, 
                          f"outputs z and {nw} inputs w")
     one = control.tf([1.0], [1.0])
     dscales = [one] * len(structure.blocks)
-    rows, best, t_fit, stopped = [], None, 0.0, ""
-    hinf_opts = {"rtol": 1e-4, "margin": 5e-4, **(hinf_options or {})}
+    rows, best, t_fit, stopped, converged, idle = [], None, 0.0, "", False, 0
+    hinf_opts = {"rtol": 1e-4, "margin": 5e-4, "backoff": gamma_backoff, **(hinf_options or {})}
     if verbose:
         print(f"{'Iter':>4} {'K-step gamma':>13} {'Peak mu':>10} {'at rad/s':>10} {'D order':>8} "
               f"{'K order':>8} {'seconds':>8}", flush=True)
@@ -208,7 +256,7 @@ def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, 
         t0 = time.perf_counter()
         PD = _scaled_plant(P, dscales, structure, nmeas, ncon)
         try:
-            hinf = hinfsyn(PD, nmeas, ncon, **hinf_opts)
+            hinf = _kstep(PD, nmeas, ncon, hinf_opts)
         except (HinfError, RuntimeError) as exc:
             if best is None:
                 raise
@@ -227,10 +275,14 @@ def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, 
         if verbose:
             print(f"{it:>4d} {hinf.gamma:>13.4f} {peak:>10.4f} {peak_w:>10.4g} {d_order:>8d} "
                   f"{K.nstates:>8d} {row['seconds']:>8.2f}", flush=True)
-        improved = best is None or peak < best[0] * (1 - min_improvement)
-        if best is None or peak < best[0]:
+        improved = best is None or peak < best[0] * (1 - tol_perf)
+        if improved:
             best = (peak, peak_w, K, CL, mu, tuple(dscales), it)
-        if not improved or it == max_iter or len(structure.blocks) == 1:
+        idle = 0 if improved else idle + 1
+        if idle >= patience or len(structure.blocks) == 1:
+            converged = True
+            break
+        if it == max_iter:
             break
         t1 = time.perf_counter()
         dscales = _dstep(mu, structure, omega, d_order_max, fit_tol, d_band)
@@ -238,4 +290,4 @@ def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, 
     peak, peak_w, K, CL, mu, ds, it_best = best
     history = pd.DataFrame(rows, columns=list(HISTORY_COLUMNS))
     return MusynResult(K=K, CL=CL, peak_mu=peak, peak_omega=peak_w, mu=mu, history=history, dscales=ds, omega=omega,
-                       best_iteration=it_best, stopped=stopped)
+                       best_iteration=it_best, stopped=stopped, converged=converged, tol_perf=tol_perf)

@@ -50,7 +50,7 @@ class HinfResult:
         The gamma at which the verified-norm step accepted the controller (SB10FD designed it
         there or, when ``shifted`` is not empty, at an earlier step of at most this gamma): at most
         0.2 % above ``gamma_lower`` (``gamma_design <= 1.002 * gamma_lower``, checked), so within
-        0.2 % of the optimum.
+        0.2 % of the optimum; with a ``backoff`` b, at most 1.002 (1 + b) ``gamma_lower``.
     gamma_lower : float
         Largest gamma found infeasible (NaN for a fixed-gamma design; 0 when the optimum is below
         1e-8 and no gamma was found infeasible): the optimum lies in (gamma_lower, gamma_design].
@@ -381,7 +381,7 @@ def _verify(P, K, nmeas, ncon, moved):
 
 
 def hinfsyn(P, nmeas, ncon, gamma=None, gamma_max=1e6, rtol=1e-4, margin=2e-4, assumption_tol=1e-9,
-            axis_tol=1e-5):
+            axis_tol=1e-5, backoff=0.0):
     """H-infinity optimal controller, like MATLAB's ``hinfsyn``, within 0.2 % of the optimum.
 
     The gamma search is a bisection in log(gamma) on SB10FD to a relative bracket width ``rtol``: a
@@ -392,6 +392,15 @@ def hinfsyn(P, nmeas, ncon, gamma=None, gamma_max=1e6, rtol=1e-4, margin=2e-4, a
     factors (1 + ``margin``) (default 1.0002) only until the AB13DD norm of F_L(P, K) on the plant as given
     is at most gamma_design (1 + 1e-6). The result is within 0.2 % of the optimum:
     gamma_design <= 1.002 gamma_lower, gamma_lower the largest gamma found infeasible (checked).
+
+    Back-off. With ``backoff`` > 0 the controller is designed at (1 + ``backoff``) times the smallest
+    feasible gamma of the search instead of at it (and the verified-norm step starts there), so that
+    gamma_design <= 1.002 (1 + backoff) gamma_lower. At the optimum the central controller's Riccati
+    solutions become singular (rho(X Y) -> gamma^2) and its realization is decided by rounding: a
+    design a few 1e-5 above the optimum changes with the BLAS kernel by far more than its gamma does.
+    One percent above it (MATLAB ``hinfsyn``'s default relative tolerance, 1e-2) the controller is a
+    continuous function of the data again. The search's bracket (``gamma_lower``) still locates the
+    optimum to ``rtol``.
 
     Near-axis weight modes. Textbook weights approximate integrators by poles next to the axis (e.g.
     W_p = (s/M + w_B)/(s + w_B A) with w_B A = 1e-8). Such a mode is stable, but u cannot move it or y
@@ -440,6 +449,9 @@ def hinfsyn(P, nmeas, ncon, gamma=None, gamma_max=1e6, rtol=1e-4, margin=2e-4, a
         Relative step of the verified-norm step (default 2e-4): when the controller designed at
         gamma does not verify, the next design is at gamma (1 + margin). (1 + rtol)(1 + margin)
         must stay <= 1.002, so that at least one step fits inside the 0.2 % guarantee.
+    backoff : float
+        Relative distance above the optimum at which the controller is designed (default 0: at the
+        bracket's feasible end); 0 <= backoff <= 1. Ignored with ``gamma``.
     assumption_tol : float
         Relative rank tolerance of D12 and D21, and the distance from the imaginary axis
         (|Re| <= assumption_tol max(1, |.|)) within which a mode or invariant zero is on the axis
@@ -465,7 +477,7 @@ def hinfsyn(P, nmeas, ncon, gamma=None, gamma_max=1e6, rtol=1e-4, margin=2e-4, a
         axis (to rounding) that is not a weight mode a shift could move (assumptions A3 / A4); or no
         stabilizing controller up to ``gamma_max``.
     RuntimeError
-        If no controller with gamma_design <= 1.002 gamma_lower verifies on the original plant.
+        If no controller with gamma_design <= 1.002 (1 + backoff) gamma_lower verifies on the original plant.
     ValueError
         If ``rtol``, ``margin`` or ``axis_tol`` are out of range.
     """
@@ -474,6 +486,8 @@ def hinfsyn(P, nmeas, ncon, gamma=None, gamma_max=1e6, rtol=1e-4, margin=2e-4, a
                          f"{1 + OPTIMALITY:g} (a step of the verified-norm step must fit inside the 0.2 % "
                          "guarantee), "
                          f"got rtol={rtol}, margin={margin}")
+    if not 0 <= backoff <= 1:
+        raise ValueError(f"backoff: expected 0 <= backoff <= 1, got {backoff}")
     if not (assumption_tol < axis_tol < 1):
         raise ValueError(f"axis_tol: expected assumption_tol ({assumption_tol:g}) < axis_tol < 1, got {axis_tol}")
     P = P if isinstance(P, control.StateSpace) else control.ss(P)
@@ -551,9 +565,9 @@ def hinfsyn(P, nmeas, ncon, gamma=None, gamma_max=1e6, rtol=1e-4, margin=2e-4, a
     # miss its gamma by a hair, and the controller of a shifted design has a norm on the original plant
     # slightly above its design gamma (so the best controller so far verifies against each step, and
     # a step it already verifies at needs no new design).
-    ceiling = (1 + OPTIMALITY) * (lo if lo > 0 else hi)
-    gamma_design = hi
-    found = at_hi
+    ceiling = (1 + OPTIMALITY) * (1 + backoff) * (lo if lo > 0 else hi)
+    gamma_design = hi * (1 + backoff)
+    found = at_hi if backoff == 0 else None
     best = (None, None, np.inf)
     while True:
         if found is None and not best[2] <= gamma_design * (1 + VERIFY_RTOL):
@@ -568,15 +582,16 @@ def hinfsyn(P, nmeas, ncon, gamma=None, gamma_max=1e6, rtol=1e-4, margin=2e-4, a
         if step > ceiling:
             got = ("no stabilizing controller" if not np.isfinite(best[2])
                    else f"at best a closed-loop norm of {best[2]:.6g} on the original plant")
-            raise RuntimeError(f"hinfsyn: SB10FD gave {got} for design gammas {hi:.6g} to "
-                               f"{gamma_design:.6g}; expected one to verify at most 0.2 % above the largest "
-                               f"infeasible gamma {lo:.6g} (ceiling {ceiling:.6g})"
+            raise RuntimeError(f"hinfsyn: SB10FD gave {got} for design gammas {hi * (1 + backoff):.6g} to "
+                               f"{gamma_design:.6g}; expected one to verify at most 0.2 % above "
+                               f"{1 + backoff:g} x the largest infeasible gamma {lo:.6g} (ceiling {ceiling:.6g})"
                                + (f"; modes {', '.join(f'{z:.6g}' for z in shifted)} were shifted to "
                                   f"axis_tol={axis_tol:g}" if shifted else ""))
         gamma_design = step
         found = None
     K, CL, achieved = best
     if lo > 0 and not gamma_design <= ceiling:
-        raise RuntimeError(f"hinfsyn: gamma_design {gamma_design:.6g} exceeds 1.002 gamma_lower = {ceiling:.6g}")
+        raise RuntimeError(f"hinfsyn: gamma_design {gamma_design:.6g} exceeds 1.002 (1 + backoff) gamma_lower = "
+                           f"{ceiling:.6g}")
     return HinfResult(K=K, CL=CL, gamma=achieved, gamma_design=gamma_design, gamma_lower=lo,
                       iterations=calls, shifted=shifted)
