@@ -46,6 +46,22 @@ def fitted_weight(G, box, sy, order=2):
     return r
 
 
+def dk_summary(res):
+    """One sentence on a :class:`replication.robust.dk.MusynResult`: how the iteration ended (converged by
+    ``tol_perf``, the iteration limit, a failed K-step), the kept iterate and the peak mu history."""
+    hist = " -> ".join(f"{m:.4g}" for m in res.history["peak_mu"])
+    if res.converged:
+        how = (f"converged: no iteration after iteration {res.best_iteration} lowered the peak mu by more than "
+               f"{100 * res.tol_perf:g} %")
+    elif res.stopped:
+        how = f"not converged: stopped at {res.stopped}"
+    else:
+        how = f"not converged: the iteration limit ({len(res.history)} iterations) was reached while still improving"
+    return (f"DK-iteration {how}; kept iteration {res.best_iteration} (order {res.K.nstates}): peak mu "
+            f"{res.peak_mu:.4g} at {res.peak_omega:.4g} rad/s (refined peak search); peak mu by iteration: {hist}; "
+            f"the printed weights force mu >= |W_p||W_m|/(|W_p|+|W_m|) at low frequency for any controller")
+
+
 def relative_hinf_error(K, Kr):
     """||K - K_r||_inf / ||K||_inf by AB13DD, as L-infinity norms (sup over omega of sigma-bar), which are
     the H-infinity norms for a stable K and stay defined for a DK controller with unstable poles (the
@@ -90,11 +106,11 @@ def compute(config, parameters, registry=None):
             for _, h in res.history.iterrows():
                 hist.append({**axis_values(r), **h.to_dict()})
             K = res.K
-            ev = (f"{wev}; best of {len(res.history)} DK iterations (iteration {res.best_iteration}): peak mu "
-                  f"{res.peak_mu:.4g} at {res.peak_omega:.4g} rad/s (refined peak search); the printed weights force mu >= "
-                  f"|W_p||W_m|/(|W_p|+|W_m|) at low frequency for any controller"
-                  + (f"; stopped at {res.stopped}" if res.stopped else ""))
-            rows.append(quantity_row("k_order", K.nstates, r, evidence=ev))
+            ev = f"{wev}; {dk_summary(res)}"
+            undecided = not res.converged
+            rows.append(quantity_row("k_order", UNDEFINED if undecided else K.nstates, r, evidence=(
+                f"not determined: the DK-iteration did not converge, so the order of its last kept iterate "
+                f"({K.nstates}) is that of an arbitrary iterate; {ev}" if undecided else ev)))
             rows.append(quantity_row("synthesis_peak_mu", res.peak_mu, r, evidence=ev))
             errs = {}
             for order in REDUCED_ORDERS:
@@ -106,7 +122,9 @@ def compute(config, parameters, registry=None):
                     Kr2 = red.sys
                     bound2 = red.error_bound
             acc = errs[2] <= sy["accuracy_tol"]
-            rows.append(quantity_row("reduction_accurate", bool(acc), r, evidence=(
+            rows.append(quantity_row("reduction_accurate", UNDEFINED if undecided else bool(acc), r, evidence=(
+                ("not determined: the full-order controller to be reduced is not determined (the DK-iteration did "
+                 f"not converge: {dk_summary(res)}); for that iterate: " if undecided else "") +
                 f"||K - K_2||_inf / ||K||_inf = {errs[2]:.3g} (accurate if <= {sy['accuracy_tol']:g}), "
                 f"3rd order {errs[3]:.3g}; a-priori bound 2 sum(tail HSV) = {bound2:.3g}, "
                 f"||K||_inf = {linfnorm(K)[0]:.4g}; full order {K.nstates}, "
