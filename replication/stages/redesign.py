@@ -45,7 +45,7 @@ from . import paper
 from .chain import consistent_arm, published_controllers, replace_modes
 
 SUMMARY_COLUMNS = ["design", "quantity", "value", "text", "unit", "evidence"]
-BISECTION_COLUMNS = ["step", "box", "rp_mu", "np_mu", "rs_mu", "k_order", "reached"]
+BISECTION_COLUMNS = ["step", "box", "rp_mu", "np_mu", "rs_mu", "k_order", "converged", "reached"]
 RESPONSE_COLUMNS = ["design", "plant", "stable", "t", "theta", "y_tip", "tau"]
 MU_COLUMNS = ["design", "omega", "rp_mu", "np_mu", "rs_mu"]
 WEIGHT_COLUMNS = ["omega", "W_p", "W_m", "relative_error", "limit"]
@@ -102,8 +102,18 @@ def _synthesise(pr, box):
     return prob, cover, omega, res
 
 
+def rp_decision(peak, tol):
+    """Whether a DK design reached RP mu < 1, decided only where ``tol`` (musyn's TolPerf: iterates
+    closer than that are not told apart) cannot reverse it: "yes" when peak < 1 - tol, "no" when
+    peak > 1 + tol, else "undecided"."""
+    return "yes" if peak < 1 - tol else "no" if peak > 1 + tol else "undecided"
+
+
 def _bisect(pr, first):
-    """Largest box in [box_min, box] at which DK-iteration reaches RP mu < 1 (geometric bisection)."""
+    """Largest box in [box_min, box] at which DK-iteration reaches RP mu < 1 (geometric bisection).
+
+    A design whose RP mu lies within musyn's TolPerf of 1 (:func:`rp_decision`) decides neither side:
+    the bisection stops there, and the box is reported as undecided rather than taken as one side."""
     rows = [first]
     lo, hi = pr.rd["box_min"], pr.box
     best = None
@@ -111,16 +121,18 @@ def _bisect(pr, first):
         b = float(np.sqrt(lo * hi)) if step > 1 or best is not None else lo
         prob, _, omega, res = _synthesise(pr, b)
         npk = closed_loop_mu(prob, res.K, omega, "np")
-        reached = bool(res.peak_mu < 1)
+        reached = rp_decision(res.peak_mu, res.tol_perf)
         rows.append({"step": step, "box": b, "rp_mu": res.peak_mu, "np_mu": npk.upper if npk else np.inf,
-                     "rs_mu": np.nan, "k_order": res.K.nstates, "reached": reached})
-        if reached:
+                     "rs_mu": np.nan, "k_order": res.K.nstates, "converged": res.converged, "reached": reached})
+        if reached == "yes":
             best = (b, prob, omega, res)
             lo = b
-        else:
+        elif reached == "no":
             hi = b
             if best is None and step == 1:
                 break                       # not even the smallest box: stop
+        else:
+            break                           # within TolPerf of 1: neither side is decided
     return rows, best
 
 
@@ -372,21 +384,31 @@ def compute(config, registry=None):
                      f"{1 / M:.4g}; RP mu >= NP, so RP < 1 needs NP < 1"))
     npk = closed_loop_mu(prob, res.K, omega, "np")
     first = {"step": 0, "box": pr.box, "rp_mu": res.peak_mu, "np_mu": npk.upper if npk else np.inf,
-             "rs_mu": np.nan, "k_order": res.K.nstates, "reached": bool(res.peak_mu < 1)}
+             "rs_mu": np.nan, "k_order": res.K.nstates, "converged": res.converged,
+             "reached": rp_decision(res.peak_mu, res.tol_perf)}
     designs = [("dk_box", prob, omega, res, pr.box)]
-    if res.peak_mu < 1:
+    if first["reached"] != "no":
         brows = [first]
     else:
         brows, best = _bisect(pr, first)
         if best is not None:
             b, p2, o2, r2 = best
             designs.append(("dk_largest", p2, o2, r2, b))
-    largest = max([r["box"] for r in brows if r["reached"]], default=np.nan)
+    largest = max([r["box"] for r in brows if r["reached"] == "yes"], default=np.nan)
+    undecided = [r for r in brows if r["reached"] == "undecided"]
+    not_reached = min([r["box"] for r in brows if r["reached"] == "no"], default=np.nan)
     searched = (f"searched from {pr.rd['box_min']:g} to {pr.box:g} by {len(brows) - 1} designs"
                 if len(brows) > 1 else "no bisection (RP mu < 1 at the configured box, or redesign.n_bisect = 0)")
+    tol = res.tol_perf
     rows.append(_row("bisection", "largest_box", largest, "box",
-                     "largest box (relative half-width) at which DK-iteration reached RP mu < 1 (NaN: none); "
+                     f"largest box (relative half-width) at which DK-iteration reached RP mu < 1 - {tol:g} (NaN: "
+                     f"none); the smallest box not reached (RP mu > 1 + {tol:g}): {not_reached:.4g}; "
+                     + (f"undecided (RP mu {undecided[0]['rp_mu']:.4g}, within musyn's TolPerf {tol:g} of 1) at "
+                        f"the box {undecided[0]['box']:.4g}, where the bisection stopped; " if undecided else "")
                      + searched))
+    rows.append(_row("bisection", "undecided_box", undecided[0]["box"] if undecided else np.nan, "box",
+                     f"box at which the RP mu of the DK design lies within musyn's TolPerf ({tol:g}) of 1, so that "
+                     "rounding could decide whether RP mu < 1 is reached (NaN: none)"))
     controllers = {}
     for name, p_, o_, r_, b in designs:
         red, pk = _reduce(pr, p_, o_, r_.K, r_.peak_mu)
