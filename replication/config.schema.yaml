@@ -327,13 +327,16 @@ properties:
       scrambled Sobol sample of log(Kp, Ki, Kd, N) over the box below and minimises the spectral abscissa from the
       best samples (existence of a stabilising PID); stage B minimises the ITAE of the step with and without the
       torque budget by differential evolution from the stabilising points found, then Nelder-Mead on the final grid.
+      The limits the box's lower edges of Ki and Kd approach are searched as families of their own, the gain held at
+      exactly 0 (PD: Ki = 0; PI: Kd = 0; P: both), and the best over the families is reported; a reported gain on a
+      finite edge of the box (within 1e-3 of its log range) is stated in the evidence as a finding about the box.
     default: {}
     properties:
       kp_min: {type: number, exclusiveMinimum: 0, description: "Smallest Kp searched, N m/rad (Kp theta_d = 6e-4 N m for the 35 deg step, about 1e-3 of the torque budget).", default: 0.001}
       kp_max: {type: number, exclusiveMinimum: 0, description: "Largest Kp searched, N m/rad (Kp theta_d = 6e3 N m, 1e4 times the budget).", default: 10000.0}
-      ki_min: {type: number, exclusiveMinimum: 0, description: "Smallest Ki searched, N m/(rad s) (integral time Kp / Ki far beyond the 20 s horizon: a PD).", default: 0.0001}
+      ki_min: {type: number, exclusiveMinimum: 0, description: "Smallest Ki searched, N m/(rad s) (integral time Kp / Ki far beyond the 20 s horizon); the limit Ki = 0, a PD, is searched exactly as a family of its own.", default: 0.0001}
       ki_max: {type: number, exclusiveMinimum: 0, description: "Largest Ki searched, N m/(rad s).", default: 10000.0}
-      kd_min: {type: number, exclusiveMinimum: 0, description: "Smallest Kd searched, N m s/rad.", default: 0.001}
+      kd_min: {type: number, exclusiveMinimum: 0, description: "Smallest Kd searched, N m s/rad; the limit Kd = 0, a PI, is searched exactly as a family of its own.", default: 0.001}
       kd_max: {type: number, exclusiveMinimum: 0, description: "Largest Kd searched, N m s/rad.", default: 10000.0}
       filter_min: {type: number, exclusiveMinimum: 0, description: "Smallest derivative-filter pole N searched, rad/s (below the first flexible mode, 7.8 rad/s; a slower filter leaves no derivative action within the loop's band).", default: 1.0}
       filter_max: {type: number, exclusiveMinimum: 0, description: "Largest derivative-filter pole N searched, rad/s (about 100 times the second flexible mode, 110 rad/s: an unfiltered derivative in effect).", default: 10000.0}
@@ -341,7 +344,7 @@ properties:
         type: integer
         minimum: 1
         maximum: 1000000
-        description: Scrambled Sobol points over the box whose closed loops are classified (stage A; a power of 2 keeps the sequence balanced).
+        description: Scrambled Sobol points over the box whose closed loops are classified (stage A; a power of 2 keeps the sequence balanced); a sub-family of d free gains (PD 3, PI 2, P 1) classifies ceil(samples ** (d / 4)), as many per axis.
         default: 16384
       starts:
         type: integer

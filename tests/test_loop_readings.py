@@ -27,6 +27,7 @@ from scipy.optimize import brentq
 
 from replication.config import ConfigError, validate_config
 
+from .independent_norm import assert_hinf_norm
 from .test_stages import (  # noqa: F401  (cfg, csv_dir, modal, coefficients, plants, parameters: fixtures)
     BETA, E, ETA, I_PRINTED, K44_DEN, LAMBDA_TEXTBOOK, M_P, OMEGA, RHO, SECTION_M, THETA_D, J_TOT,
     _q, arm_state_space, assert_same_poles, cfg, classify, closed_loop, coefficients, csv_dir, k40_ss, k44_ss,
@@ -355,7 +356,8 @@ def test_tau_to_theta_interlacing():
 def test_mu_consistent_peaks(mu_tables, cfg):
     """np_peak (Eq. 44) of every consistent row: ||W_p S||_inf of our loop where it is stable, inf where not;
     the per-controller table (Eq. 40, Eq. 44, our PD as ``ours``): closed-loop class, max Re, and NP, K S,
-    W_m T norms by python-control where stable."""
+    W_m T norms where stable, of python-control's closed loops, bracketed without SLICOT (control.norm
+    calls the package's AB13DD too): a numpy sweep below, a Hamiltonian certificate above."""
     q, ctl = mu_tables["quantities"], mu_tables["controllers"]
     n_stable = 0
     for z in dampings(cfg):
@@ -365,7 +367,7 @@ def test_mu_consistent_peaks(mu_tables, cfg):
             p44 = cl_poles(G, k44_ss())
             npk = _one(rows, "np_peak")["value"]
             if classify(p44) == "stable":
-                assert npk == pytest.approx(control.norm(wp_s(G, k44_ss()), p="inf"), rel=1e-6)
+                assert_hinf_norm(npk, wp_s(G, k44_ss()), what=(z, loop, "np_peak"))
             else:
                 assert np.isinf(npk)
                 for name in ("wmt_peak", "ks_peak"):
@@ -380,9 +382,8 @@ def test_mu_consistent_peaks(mu_tables, cfg):
                 assert row["max_real_pole"] == pytest.approx(p.real.max(), abs=1e-7 * np.abs(p).max())
                 if classify(p) == "stable":
                     n_stable += 1
-                    assert row["np"] == pytest.approx(control.norm(wp_s(G, K), p="inf"), rel=1e-6)
-                    assert row["ks"] == pytest.approx(control.norm(k_s(G, K), p="inf"), rel=1e-6)
-                    assert row["wmt"] == pytest.approx(control.norm(wm_t(G, K), p="inf"), rel=1e-6)
+                    for col, sys in (("np", wp_s(G, K)), ("ks", k_s(G, K)), ("wmt", wm_t(G, K))):
+                        assert_hinf_norm(row[col], sys, what=(z, loop, name, col))
                 else:
                     assert np.isinf(row[["np", "rs", "rp", "wmt", "ks"]].to_numpy(float)).all()
     assert n_stable >= len(dampings(cfg))            # our PD on the physical loop at least, each damping
@@ -412,7 +413,13 @@ def _check_physical_rows(rows, G, K, t):
     overshoot = 100 * (th.max() - THETA_D) / THETA_D
     assert _one(rows, "overshoot_nominal")["value"] == pytest.approx(overshoot, rel=1e-6, abs=1e-6)
     assert _one(rows, "rise_time_nominal")["value"] == pytest.approx(_rise(t, th), abs=t[1] - t[0] + 1e-12)
-    assert _one(rows, "ss_error_nominal")["value"] == pytest.approx(np.rad2deg(THETA_D - th[-1]), abs=1e-6)
+    # the steady-state error is the exact final value's, theta_d (1 - T(0)), T(0) by python-control's dcgain
+    # of the loop r_1 -> theta (the error after the horizon is in the evidence)
+    t0 = np.asarray(control.dcgain(closed_loop(G, K)))[0, 0]
+    row = _one(rows, "ss_error_nominal")
+    assert row["value"] == pytest.approx(np.rad2deg(THETA_D * (1 - t0)), abs=1e-9)
+    got = re.search(rf"after the {t[-1]:g} s horizon the error is (\S+) deg", row["evidence"])
+    assert got and float(got.group(1)) == pytest.approx(np.rad2deg(THETA_D - th[-1]), rel=1e-3, abs=1e-6)
     assert _one(rows, "peak_torque_nominal")["value"] == pytest.approx(np.max(np.abs(tau)), rel=1e-6)
     if overshoot > 10.0:                               # Sec. 4.2: at most 10 % overshoot
         assert _one(rows, "spec_met_nominal")["text"] == "false"

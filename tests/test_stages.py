@@ -20,6 +20,7 @@ Independent constructions used throughout:
 """
 
 import itertools
+import re
 
 import control
 import numpy as np
@@ -31,6 +32,7 @@ from replication.config import load_config
 from replication.tables import read_table, write_table
 
 from .conftest import REPO
+from .independent_norm import assert_hinf_norm
 
 # ---------------------------------------------------------------------------------------------
 # The paper's printed data (Sec. 2, Sec. 4, Eqs. 31-40, 44), typed in from the paper.
@@ -698,7 +700,8 @@ def test_mu_curves_against_singular_values(mu_tables, cfg):
     for k in np.linspace(0, len(w) - 1, 12).astype(int):
         assert c["rp_upper"].iloc[k] == pytest.approx(two_block_mu(N[k]), rel=1e-4), w[k]
     # the peaks of the literal reading are suprema over omega >= 0 (AB13DD, refined mu), never below
-    # the curves' maxima; the H-infinity norms against python-control's own closed loop and norm
+    # the curves' maxima; the H-infinity norms of python-control's own closed loops bracketed without
+    # SLICOT (control.norm calls AB13DD too): a numpy sweep below, a Hamiltonian certificate above
     q = mu_tables["quantities"]
     lit = dict(plant_parameters="printed", damping="0", loop="literal")
     Gs, Ks = plant_state_space(BETA, ETA, OMEGA), k44_ss()
@@ -713,7 +716,7 @@ def test_mu_curves_against_singular_values(mu_tables, cfg):
                                     ("wmt_peak", Wm2 * T, sigma_max(wm * m["T"]).max()),
                                     ("ks_peak", KS, sigma_max(m["KS"]).max())):
         row = _q(q, quantity, **lit)
-        assert row["value"].item() == pytest.approx(control.norm(sys, p="inf"), rel=1e-6), quantity
+        assert_hinf_norm(row["value"].item(), sys, what=quantity)
         assert row["value"].item() >= grid_max * (1 - 1e-9)
         assert "(AB13DD)" in row["evidence"].item()
     # NP is attained at omega = 0 (W_p has its pole at 2e-4 rad/s), below the mu grid: |W_p(0)| sigma-bar(S(0))
@@ -723,8 +726,8 @@ def test_mu_curves_against_singular_values(mu_tables, cfg):
     wmt = _q(q, "wmt_peak", **lit)["value"].item()
     assert _q(q, "rs_margin", **lit)["value"].item() == pytest.approx(1 / wmt, rel=1e-12)
     T1 = control.feedback(Ks * Gs, I2)
-    rs_exact = control.norm(Wm2 * T1, p="inf")                      # one full complex block: mu = sigma-bar
-    assert _q(q, "rs_peak", delta_structure="full", **lit)["value"].item() == pytest.approx(rs_exact, rel=1e-6)
+    # one full complex block: mu = sigma-bar, the RS peak is ||W_m T_1||_inf
+    assert_hinf_norm(_q(q, "rs_peak", delta_structure="full", **lit)["value"].item(), Wm2 * T1, what="rs_peak")
     assert _q(q, "all_achieved", delta_structure="full", n12="eq28", **lit)["text"].item() == "false"
 
 
@@ -841,10 +844,12 @@ def test_timeresp_verdicts_follow_the_closed_loop_poles(timeresp, parameters, co
 # ---------------------------------------------------------------------------------------------
 def pid_closed_loop(arm, kp, ki, kd, n_filter):
     """tau = (kp + ki/s)(theta_d - theta) - kd s / (1 + s/N) theta around the arm (tau -> theta, y),
-    by python-control's interconnect: outputs theta, y(l), tau."""
+    by python-control's interconnect: outputs theta, y(l), tau. A term of gain 0 is left out (a PD,
+    Ki = 0, has no integrator; a PI, Kd = 0, no derivative filter)."""
     P = control.ss(arm.A, arm.B, arm.C, arm.D, inputs=["tau"], outputs=["theta", "y"])
-    Ce = control.ss(control.tf([kp, ki], [1, 0]), inputs=["e"], outputs=["ue"])
-    Cy = control.ss(control.tf([kd, 0], [1 / n_filter, 1]), inputs=["theta"], outputs=["uy"])
+    Ce = control.ss(control.tf([kp, ki], [1, 0]) if ki else control.tf([kp], [1]), inputs=["e"], outputs=["ue"])
+    Cy = control.ss(control.tf([kd, 0], [1 / n_filter, 1]) if kd else control.tf([0.0], [1]),
+                    inputs=["theta"], outputs=["uy"])
     err = control.summing_junction(inputs=["thd", "-theta"], output="e")
     tau = control.summing_junction(inputs=["ue", "-uy"], output="tau")
     return control.interconnect([P, Ce, Cy, err, tau], inputs=["thd"], outputs=["theta", "y", "tau"])
@@ -867,9 +872,11 @@ def _pid_rows(gains, key):
 def test_pid_reported_loops(pid_tables, parameters, coefficients, cfg):
     """For every reading and design (``budget``: within the torque budget; ``unconstrained``): a found
     PID's closed loop rebuilt with python-control (its own N) is stable, and its ITAE, peak torque and
-    steady-state error are those reported; the budget design is within the budget, which is the bang-bang
-    4 J theta_d / t_r^2 (t_r = 1.5 s) because Eq. 44 does not stabilise the arm there; dropping the budget
-    does not worsen the ITAE; the least peak torque found is at most that of either design."""
+    steady-state error are those reported (the error theta_d (1 - T(0)) of the exact final value, T(0) by
+    python-control's dcgain of the rebuilt loop; the error after the horizon is in the evidence); the
+    budget design is within the budget, which is the bang-bang 4 J theta_d / t_r^2 (t_r = 1.5 s) because
+    Eq. 44 does not stabilise the arm there; dropping the budget does not worsen the ITAE; the least peak
+    torque found is at most that of either design."""
     gains, q = pid_tables["gains"], pid_tables["quantities"]
     t = np.linspace(0, 20, 2001)
     n_tuned = 0
@@ -885,7 +892,9 @@ def test_pid_reported_loops(pid_tables, parameters, coefficients, cfg):
             if not bool(row["stable"]):
                 assert row["stability"] == "none found" and np.isnan(row["kp"]) and np.isinf(row["itae"])
                 continue
-            assert row["N"] > 0 and row["n_stabilising"] > 0
+            assert (row["N"] > 0 or row["kd"] == 0) and row["n_stabilising"] > 0
+            assert row["family"] == {(False, False): "PID", (True, False): "PD", (False, True): "PI",
+                                     (True, True): "P"}[(row["ki"] == 0, row["kd"] == 0)]
             cl = pid_closed_loop(arm, row["kp"], row["ki"], row["kd"], row["N"])
             poles = np.linalg.eigvals(cl.A)
             assert classify(poles) == "stable", (key, design)
@@ -899,8 +908,15 @@ def test_pid_reported_loops(pid_tables, parameters, coefficients, cfg):
                 n_tuned += 1
                 assert row["peak_torque"] <= row["budget"] * (1 + 1e-6)
                 assert _q(q, "pid_kp", **key)["value"].item() == row["kp"]
-                has_err = abs(e[-1]) > 0.01 * THETA_D                 # "zero" error: within 1 % of theta_d
-                assert _q(q, "pid_has_ss_error", **key)["text"].item() == str(has_err).lower()
+                e_ss = THETA_D * (1.0 - np.asarray(control.dcgain(cl)).reshape(-1)[0])   # theta_d -> theta
+                has_err = abs(e_ss) > 0.01 * THETA_D                 # "zero" error: within 1 % of theta_d
+                row_ss = _q(q, "pid_has_ss_error", **key)
+                assert row_ss["text"].item() == str(has_err).lower()
+                ev = row_ss["evidence"].item()
+                assert f"PID steady-state error {np.rad2deg(e_ss):.3g} deg, the exact final value" in ev or (
+                    abs(e_ss) < 1e-12 and "the exact final value" in ev)
+                got = re.search(r"after the 20 s horizon the error is (\S+) deg", ev)
+                assert got and float(got.group(1)) == pytest.approx(np.rad2deg(e[-1]), rel=1e-2, abs=1e-6)
         budget, free = rows["budget"], rows["unconstrained"]
         if bool(budget["stable"]):
             assert bool(free["stable"]) and free["itae"] <= budget["itae"] * (1 + 1e-9)
@@ -951,6 +967,34 @@ def test_pid_evidence_when_no_stabilising_pid_is_in_the_ranges(parameters, coeff
             assert "4 spectral-abscissa searches" in ev
         else:
             assert bool(rows["budget"]["stable"]) and rows["budget"]["n_stabilising"] > 0
+
+
+def test_pid_kp_on_the_edge_of_the_box_is_undefined(parameters, coefficients, cfg):
+    """With Kp <= 0.1 N m/rad (the optimum within the budget is about 0.5 to 1.1 on the damped and consistent
+    arms) the budget design's Kp sits on the ceiling: pid_kp is then undefined, its evidence says the value
+    is the box's bound, and the gains table lists the edge; the steady-state claim is still evaluated."""
+    from replication.stages import pid as stage
+    small = {"pid.kp_max": 0.1, "pid.samples": 256, "pid.starts": 4, "pid.population": 10, "pid.generations": 10,
+             "pid.local_evaluations": 80}
+    out = stage.compute(load_config(REPO / "config" / "fast.yaml", small), parameters, coefficients)
+    gains, q = out["gains"], out["quantities"]
+    on_edge = 0
+    for key in _downstream_keys(parameters, cfg):
+        row = _pid_rows(gains, key)["budget"]
+        if not bool(row["stable"]):
+            continue
+        assert row["kp"] <= 0.1
+        if np.log(0.1 / row["kp"]) <= 1e-3 * np.log(0.1 / 1e-3):
+            on_edge += 1
+            kp = _q(q, "pid_kp", **key)
+            assert kp["text"].item() == "undefined"
+            assert (f"Kp = {row['kp']:.4g} is at the edge of the searched box [0.001, 0.1] N m/rad: its value is the "
+                    "box's bound") in kp["evidence"].item()
+            assert "kp:max" in str(row["at_edge"])
+            assert _q(q, "pid_has_ss_error", **key)["text"].item() in ("true", "false")
+        else:
+            assert _q(q, "pid_kp", **key)["value"].item() == row["kp"]
+    assert on_edge >= 1
 
 
 def test_pid_tuned_loops_are_stable_by_the_tables_rule(pid_tables, parameters, coefficients, cfg):
@@ -1008,6 +1052,7 @@ def test_montecarlo_draws_and_verdicts(cfg, parameters, coefficients):
             s = 1j * w
             m = loop_maps_at(np.moveaxis(eq41_at(G.beta, G.eta, G.omega, zeta, s), -1, 0),
                              np.moveaxis((eq40_at if r.controller == "eq40" else eq44_at)(s), -1, 0))
-            # ||W_p S||_inf over omega >= 0 by python-control's own closed loop and norm; above the grid
-            assert r.peak_WpS == pytest.approx(control.norm(wp_sensitivity(Gl, K), p="inf"), rel=1e-6)
+            # ||W_p S||_inf over omega >= 0 of python-control's own closed loop, bracketed without SLICOT
+            # (a numpy sweep, a Hamiltonian certificate); above the grid
+            assert_hinf_norm(r.peak_WpS, wp_sensitivity(Gl, K), what=(r.index, r.controller))
             assert r.peak_WpS >= sigma_max(wp_at(s)[:, None, None] * m["S"]).max() * (1 - 1e-9)

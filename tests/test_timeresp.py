@@ -1,10 +1,12 @@
-"""Step-response metrics against closed forms of a second-order system."""
+"""Step-response metrics against closed forms of first- and second-order systems; the exact final value
+(the DC gain by the final-value theorem) against closed forms, including loops far slower than the horizon."""
 
 import control
 import numpy as np
 import pytest
 
-from replication.analysis.timeresp import decays, simulate, step_metrics
+from replication.analysis.timeresp import (dc_gain, decays, final_value, simulate, slowest_time_constant,
+                                           steady_state_note, step_metrics)
 
 
 @pytest.mark.parametrize("zeta", [0.2, 0.5, 0.7])
@@ -169,3 +171,98 @@ def test_simulate_many_rejects_a_bad_chunk():
     for bad in (0, -3, 2.5):
         with pytest.raises(ValueError, match=r"chunk: expected an integer >= 1"):
             simulate_many([control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]])], t, np.ones((1, t.size)), chunk=bad)
+
+
+# ---------------------------------------------------------------------------------------------
+# The exact final value (issue 22: the error at the end of a horizon is not a steady state)
+# ---------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("k, tau", [(1.0, 0.5), (0.37, 2.79e3), (-4.0, 1e-3)])
+def test_final_value_of_a_first_order_system_is_its_gain(k, tau):
+    """k / (tau s + 1) from rest: y(t) = k u (1 - e^{-t / tau}), final value k u, time constant tau; at the
+    end of a 20 s horizon y = k u (1 - e^{-20 / tau}), which for tau = 2.79e3 s is 0.7 % of the final value."""
+    sys = control.ss(control.tf([k], [tau, 1.0]))
+    u = 0.61
+    assert final_value(sys, [u])[0] == pytest.approx(k * u, rel=1e-12)
+    assert slowest_time_constant(np.linalg.eigvals(sys.A)) == pytest.approx(tau, rel=1e-12)
+    t = np.linspace(0.0, 20.0, 2001)
+    y = simulate(sys, t, np.full((1, t.size), u))[0]
+    assert y[-1] == pytest.approx(k * u * (1 - np.exp(-20.0 / tau)), rel=1e-9)
+    m = step_metrics(t, y, k * u, True, final_value=final_value(sys, [u])[0])
+    assert m.ss_error == pytest.approx(0.0, abs=1e-12 * abs(k * u))
+    assert m.horizon_error == pytest.approx(k * u * np.exp(-20.0 / tau), rel=1e-9)
+    assert m.final_value == pytest.approx(k * u, rel=1e-12)
+
+
+@pytest.mark.parametrize("zeta, gain", [(0.2, 1.0), (0.7, 0.8), (1e-3, 1.25)])
+def test_final_value_of_a_second_order_loop_is_its_dc_gain(zeta, gain):
+    """g wn^2 / (s^2 + 2 zeta wn s + wn^2): DC gain g. With zeta = 1e-3 and wn = 3 rad/s the decay time
+    constant 1 / (zeta wn) = 333 s exceeds the 20 s horizon: the response still rings there, by
+    g u e^{-zeta wn t} at most, while the final value is exact; step_metrics' error uses it."""
+    wn, u = 3.0, 2.0
+    sys = control.ss(control.tf([gain * wn ** 2], [1.0, 2 * zeta * wn, wn ** 2]))
+    fv = final_value(sys, [u])[0]
+    assert fv == pytest.approx(gain * u, rel=1e-12)
+    assert dc_gain(sys)[0, 0] == pytest.approx(gain, rel=1e-12)
+    tc = slowest_time_constant(np.linalg.eigvals(sys.A))
+    assert tc == pytest.approx(1.0 / (zeta * wn), rel=1e-9)
+    t = np.linspace(0.0, 20.0, 4001)
+    y = simulate(sys, t, np.full((1, t.size), u))[0]
+    m = step_metrics(t, y, u, True, final_value=fv)
+    assert m.ss_error == pytest.approx(u * (1 - gain), abs=1e-12)
+    assert m.horizon_error == pytest.approx(u - y[-1], abs=0)
+    assert abs(y[-1] - fv) <= abs(gain * u) * np.exp(-zeta * wn * 20.0) / np.sqrt(1 - zeta ** 2) + 1e-9
+    note = steady_state_note(tc, 20.0, m.horizon_error)
+    assert ("longer than the horizon" in note) == (tc > 20.0)
+    assert f"time constant {tc:.3g} s" in note
+
+
+def test_type_1_loop_has_zero_final_error_although_the_horizon_error_is_not():
+    """Unity feedback around L = k / (s (s + 1)), k = 0.01: T = k / (s^2 + s + k), T(0) = 1 exactly (an
+    integrator in the loop), so the steady-state error of a step is 0; but the slow closed-loop pole
+    (-1 + sqrt(1 - 4k)) / 2 = -0.0101 rad/s (time constant 99 s) leaves most of the step undone after 20 s."""
+    k, u = 0.01, np.deg2rad(35.0)
+    L = control.ss(control.tf([k], [1.0, 1.0, 0.0]))
+    loop = control.feedback(L, 1.0)                      # a state-space loop, not the closed-form tf
+    p_slow = (-1.0 + np.sqrt(1.0 - 4.0 * k)) / 2.0
+    tc = slowest_time_constant(np.linalg.eigvals(loop.A))
+    assert tc == pytest.approx(-1.0 / p_slow, rel=1e-9) and tc > 20.0
+    fv = final_value(loop, [u])[0]
+    assert fv == pytest.approx(u, rel=1e-14, abs=0)      # theta_d T(0) with T(0) = 1
+    t = np.linspace(0.0, 20.0, 2001)
+    y = simulate(loop, t, np.full((1, t.size), u))[0]
+    m = step_metrics(t, y, u, True, final_value=fv)
+    assert abs(m.ss_error) <= 1e-14 * u
+    # the error at the horizon, from the closed form of the two real poles p1, p2:
+    # e(t) / u = (p1 e^{p2 t} - p2 e^{p1 t}) / (p1 - p2)
+    p1, p2 = p_slow, (-1.0 - np.sqrt(1.0 - 4.0 * k)) / 2.0
+    e20 = u * (p1 * np.exp(p2 * 20.0) - p2 * np.exp(p1 * 20.0)) / (p1 - p2)
+    assert m.horizon_error == pytest.approx(e20, rel=1e-7) and m.horizon_error > 0.8 * u
+    assert abs(m.horizon_error) > 0.01 * u               # the old rule would have called this an error
+    assert "longer than the horizon" in steady_state_note(tc, 20.0, m.horizon_error)
+
+
+def test_final_value_refuses_what_has_none():
+    """No final value for an unstable or marginal system (the final-value theorem needs stability); a DC
+    gain needs a nonsingular A; step_metrics refuses a non-finite final value; the messages say what was
+    expected and what was got."""
+    with pytest.raises(ValueError, match=r"final_value: expected a stable system .*got one that is unstable"):
+        final_value(control.ss([[0.5]], [[1.0]], [[1.0]], [[0.0]]), [1.0])
+    with pytest.raises(ValueError, match=r"final_value: expected a stable system .*got one that is marginal"):
+        final_value(control.ss(control.tf([1.0], [1.0, 0.0])), [1.0])
+    with pytest.raises(ValueError, match=r"final_value: expected an input of 2 values, got shape \(1,\)"):
+        final_value(control.ss([[-1.0]], [[1.0, 1.0]], [[1.0]], [[0.0, 0.0]]), [1.0])
+    with pytest.raises(ValueError, match=r"dc_gain: expected a system without a pole at s = 0"):
+        dc_gain(control.ss([[0.0]], [[1.0]], [[1.0]], [[0.0]]))
+    with pytest.raises(ValueError, match=r"slowest_time_constant: expected stable poles"):
+        slowest_time_constant([-1.0, 0.0])
+    t = np.linspace(0.0, 1.0, 11)
+    with pytest.raises(ValueError, match=r"final_value: expected a finite number, got nan"):
+        step_metrics(t, np.ones_like(t), 1.0, True, final_value=np.nan)
+    # an unstable loop keeps its handling: unbounded, everything inf, with or without a final value
+    m = step_metrics(t, np.exp(t), 1.0, False, final_value=None)
+    assert not m.bounded and np.isinf(m.ss_error) and np.isinf(m.horizon_error) and np.isnan(m.final_value)
+    # no final value given: the error at the horizon, as before
+    m = step_metrics(t, 0.9 * np.ones_like(t), 1.0, True)
+    assert m.ss_error == pytest.approx(0.1) and m.horizon_error == pytest.approx(0.1) and np.isnan(m.final_value)
+    # a static system's DC gain is D
+    assert np.array_equal(dc_gain(control.ss([], [], [], [[2.0, -1.0]])), np.array([[2.0, -1.0]]))

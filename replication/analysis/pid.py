@@ -26,6 +26,16 @@ The search (:func:`tune_pid`) runs on x = log(Kp, Ki, Kd, N) over a box (:class:
   evolution simulates on ``tuning_samples`` points; the polish and the reported values use ``t`` (so
   the budget holds on ``t``).
 
+The box's lower edges of Ki and Kd stand for limits it only approaches: Ki -> 0 is a PD, Kd -> 0 a PI
+(whose filter N then does nothing; it is reported as 0), both a P. These limits are searched as
+families of their own (:data:`FAMILIES`), with the gain held at exactly 0 and the others in log space
+over the same box (``ceil(samples ** (d / 4))`` Sobol points in d dimensions: the PID's points per
+axis; the same stage A and stage B, each sub-family's stage-B population also seeded with the designs
+of the families it is a limit of, projected on it), and the reported designs are the best over the
+families. A gain of a reported design that sits on a finite edge of the box (within
+:data:`EDGE_RTOL` of its log range, e.g. Kp at its maximum) is listed in :attr:`PIDSearch.at_edge`:
+an optimum on the edge of its search box is a finding about the box, not a result.
+
 Everything is deterministic for a given seed (no other randomness).
 """
 
@@ -44,6 +54,27 @@ from .timeresp import simulate
 
 #: Names of the searched parameters, in the order of the search vector.
 GAIN_NAMES = ("kp", "ki", "kd", "N")
+#: Their labels and units in evidence.
+GAIN_LABELS = {"kp": "Kp", "ki": "Ki", "kd": "Kd", "N": "N"}
+GAIN_UNITS = {"kp": "N m/rad", "ki": "N m/(rad s)", "kd": "N m s/rad", "N": "rad/s"}
+#: A gain within this fraction of its log range of an edge of the box sits on that edge.
+EDGE_RTOL = 1e-3
+
+
+class Family(NamedTuple):
+    """A family of controllers searched: ``free`` indexes the gains (of :data:`GAIN_NAMES`) searched in
+    log space over the box; the others are held at exactly 0."""
+
+    name: str
+    free: tuple
+
+
+#: The families searched, in this order: the PID over the whole box, then the limits its lower edges
+#: of Ki and Kd approach (Ki = 0: a PD; Kd = 0: a PI, with N = 0 since the filter then does nothing;
+#: Ki = Kd = 0: a P).
+FAMILIES = (Family("PID", (0, 1, 2, 3)), Family("PD", (0, 2, 3)), Family("PI", (0, 1)), Family("P", (0,)))
+#: The families each family is a limit of: their designs, projected, seed its stage B.
+PARENTS = {"PID": (), "PD": ("PID",), "PI": ("PID",), "P": ("PID", "PD", "PI")}
 #: Tiers of the stage-B cost: ITAE (< TIER_TORQUE) for a stabilising PID within the budget,
 #: TIER_TORQUE (1 + log(peak / budget)) outside it, TIER_UNSTABLE (2 + abscissa) when not stabilising.
 TIER_TORQUE, TIER_UNSTABLE = 1e6, 1e12
@@ -105,29 +136,49 @@ class SearchBox:
     def log_upper(self):
         return np.log([getattr(self, n)[1] for n in GAIN_NAMES])
 
-    def gains(self, u):
-        """Gains (..., 4) of unit-cube points ``u`` (..., 4) (clipped to the cube)."""
-        lo, hi = self.log_lower, self.log_upper
-        return np.exp(lo + np.clip(u, 0.0, 1.0) * (hi - lo))
+    def gains(self, u, free=FAMILIES[0].free):
+        """Gains (..., 4) of unit-cube points ``u`` (..., len(free)) (clipped to the cube): the gains
+        indexed by ``free`` (see :class:`Family`) from log space over the box, the others exactly 0."""
+        u = np.asarray(u, dtype=float)
+        free = list(free)
+        if u.shape[-1] != len(free):
+            raise ValueError(f"SearchBox.gains: expected points with {len(free)} coordinates, got shape {u.shape}")
+        lo, hi = self.log_lower[free], self.log_upper[free]
+        g = np.zeros(u.shape[:-1] + (len(GAIN_NAMES),))
+        bounds = np.array([getattr(self, GAIN_NAMES[i]) for i in free])     # exp(log(x)) may round past x
+        g[..., free] = np.clip(np.exp(lo + np.clip(u, 0.0, 1.0) * (hi - lo)), bounds[:, 0], bounds[:, 1])
+        return g
 
-    def at_bounds(self, gains, rtol=1e-3):
-        """Which of ``gains`` (kp, ki, kd, N) sit on the box, e.g. ``["Kp at its max"]`` (within
-        ``rtol`` of the log range)."""
+    def edges(self, gains, rtol=EDGE_RTOL):
+        """Which of ``gains`` (kp, ki, kd, N) sit on a finite edge of the box, within ``rtol`` of the log
+        range: a tuple of (name, side), name in :data:`GAIN_NAMES`, side ``"min"`` or ``"max"``, e.g.
+        ``(("kp", "max"),)``. A gain of exactly 0 is a limit searched in its own right (:data:`FAMILIES`),
+        not an edge, and so is N when Kd = 0 (no derivative, no filter)."""
+        g = np.asarray(gains, dtype=float)
+        if g.shape != (len(GAIN_NAMES),):
+            raise ValueError(f"SearchBox.edges: expected {len(GAIN_NAMES)} gains (kp, ki, kd, N), got shape {g.shape}")
         out = []
-        x = np.log(np.asarray(gains, dtype=float))
-        lo, hi = self.log_lower, self.log_upper
-        for name, xi, a, b in zip(("Kp", "Ki", "Kd", "N"), x, lo, hi):
-            if xi - a <= rtol * (b - a):
-                out.append(f"{name} at its min")
-            elif b - xi <= rtol * (b - a):
-                out.append(f"{name} at its max")
-        return out
+        for i, name in enumerate(GAIN_NAMES):
+            if g[i] == 0 or (name == "N" and g[2] == 0):
+                continue
+            x, a, b = np.log(g[i]), self.log_lower[i], self.log_upper[i]
+            if x - a <= rtol * (b - a):
+                out.append((name, "min"))
+            elif b - x <= rtol * (b - a):
+                out.append((name, "max"))
+        return tuple(out)
+
+    def describe_edges(self, gains, rtol=EDGE_RTOL):
+        """Evidence of :meth:`edges`, e.g.
+        ``["Kp = 1e+04 at the edge of the searched box [0.001, 10000] N m/rad"]``."""
+        g = dict(zip(GAIN_NAMES, np.asarray(gains, dtype=float)))
+        return [f"{GAIN_LABELS[n]} = {g[n]:.4g} at the edge of the searched box "
+                f"[{getattr(self, n)[0]:g}, {getattr(self, n)[1]:g}] {GAIN_UNITS[n]}"
+                for n, _ in self.edges(gains, rtol)]
 
     def describe(self):
         """One-line statement of the ranges, e.g. for evidence."""
-        units = {"kp": "N m/rad", "ki": "N m/(rad s)", "kd": "N m s/rad", "N": "rad/s"}
-        label = {"kp": "Kp", "ki": "Ki", "kd": "Kd", "N": "N"}
-        return ", ".join(f"{label[n]} in [{getattr(self, n)[0]:g}, {getattr(self, n)[1]:g}] {units[n]}"
+        return ", ".join(f"{GAIN_LABELS[n]} in [{getattr(self, n)[0]:g}, {getattr(self, n)[1]:g}] {GAIN_UNITS[n]}"
                          for n in GAIN_NAMES)
 
 
@@ -138,7 +189,8 @@ class PIDDesign:
     Attributes
     ----------
     kp, ki, kd, N : float
-        Gains and derivative-filter pole of :func:`pid_loop`.
+        Gains and derivative-filter pole of :func:`pid_loop`; exactly 0 for a gain its :attr:`family`
+        holds at 0 (Ki of a PD; Kd and N of a PI).
     itae : float
         Integral of t |e(t)| over the horizon [rad s^2] (inf when the loop is not stable).
     peak_torque : float
@@ -166,6 +218,50 @@ class PIDDesign:
     def stable(self):
         return self.stability == "stable"
 
+    @property
+    def family(self):
+        """Name of its :class:`Family`: ``"PID"``, ``"PD"`` (Ki = 0), ``"PI"`` (Kd = 0) or ``"P"``."""
+        return {(False, False): "PID", (True, False): "PD", (False, True): "PI", (True, True): "P"}[
+            (self.ki == 0, self.kd == 0)]
+
+
+@dataclass(frozen=True)
+class FamilySearch:
+    """Record of the search of one :class:`Family` (see :func:`tune_pid`).
+
+    Attributes
+    ----------
+    family : str
+        :attr:`Family.name`.
+    samples : int
+        Sobol points classified in its log space.
+    starts : int
+        Its stage-A compass searches.
+    n_stabilising_samples, n_stabilising_starts : int
+        Sobol points and stage-A ends that stabilise.
+    budget_design, unconstrained, least_torque : PIDDesign or None
+        As in :class:`PIDSearch`, within the family.
+    closest : PIDDesign
+        Its least normalised spectral abscissa found.
+    closest_abscissa : float
+        That abscissa.
+    """
+
+    family: str
+    samples: int
+    starts: int
+    n_stabilising_samples: int
+    n_stabilising_starts: int
+    budget_design: "PIDDesign | None"
+    unconstrained: "PIDDesign | None"
+    least_torque: "PIDDesign | None"
+    closest: PIDDesign
+    closest_abscissa: float
+
+    @property
+    def n_stabilising(self):
+        return self.n_stabilising_samples + self.n_stabilising_starts
+
 
 @dataclass(frozen=True)
 class PIDSearch:
@@ -174,29 +270,35 @@ class PIDSearch:
     Attributes
     ----------
     budget_design : PIDDesign or None
-        Minimum ITAE among the stabilising PIDs found with peak |tau| <= ``budget``; None when no
-        stabilising PID within the budget was found.
+        Minimum ITAE among the stabilising controllers found (every family) with peak |tau| <=
+        ``budget``; None when no stabilising controller within the budget was found.
     unconstrained : PIDDesign or None
-        Minimum ITAE among the stabilising PIDs found, no budget; None when none was found.
+        Minimum ITAE among the stabilising controllers found, no budget; None when none was found.
     least_torque : PIDDesign or None
-        The stabilising PID of least peak torque found (over every stabilising PID simulated).
+        The stabilising controller of least peak torque found (over every one simulated).
     closest : PIDDesign
-        The least normalised spectral abscissa found (stage A): the most stable PID found, or, when
-        none stabilises, the least unstable one.
+        The least normalised spectral abscissa found (stage A, every family): the most stable
+        controller found, or, when none stabilises, the least unstable one.
     budget : float
         Peak-torque budget [N m].
     box : SearchBox
         Ranges searched.
     samples : int
-        Sobol points classified.
+        Sobol points classified for the PID (the sub-families: see ``families``).
     starts : int
-        Stage-A compass searches.
+        Stage-A compass searches of the PID.
     seed : int
-        Seed of the Sobol sequence.
+        Seed of the Sobol sequences.
     n_stabilising_samples : int
-        Sobol points that are stabilising PIDs.
+        Sobol points that stabilise, summed over the families.
     n_stabilising_starts : int
-        Stage-A searches that end at a stabilising PID.
+        Stage-A searches that end at a stabilising controller, summed over the families.
+    families : tuple of FamilySearch
+        The search of each of :data:`FAMILIES`, in that order.
+    at_edge : tuple of (str, str, str)
+        (design, gain, side) for each gain of ``budget_design`` (design ``"budget"``), ``unconstrained``
+        and ``least_torque`` that sits on a finite edge of the box (:meth:`SearchBox.edges`), e.g.
+        ``("unconstrained", "kp", "max")``: there the optimum is a finding about the box, not a result.
     """
 
     budget_design: "PIDDesign | None"
@@ -210,27 +312,50 @@ class PIDSearch:
     seed: int
     n_stabilising_samples: int
     n_stabilising_starts: int
+    families: tuple
+    at_edge: tuple
 
     @property
     def n_stabilising(self):
-        """Stabilising PIDs found: Sobol points and stage-A end points."""
+        """Stabilising controllers found: Sobol points and stage-A end points, every family."""
         return self.n_stabilising_samples + self.n_stabilising_starts
 
     @property
     def least_peak_torque(self):
-        """Least peak torque among the stabilising PIDs found [N m] (inf when none was found)."""
+        """Least peak torque among the stabilising controllers found [N m] (inf when none was found)."""
         return self.least_torque.peak_torque if self.least_torque is not None else np.inf
+
+    def edges_of(self, design):
+        """Gains of ``design`` (``"budget"``, ``"unconstrained"`` or ``"least_torque"``) on the box's edge,
+        as in :attr:`at_edge`: a tuple of (gain, side)."""
+        return tuple((g, side) for d, g, side in self.at_edge if d == design)
+
+    def family(self, name):
+        """The :class:`FamilySearch` of family ``name``."""
+        for f in self.families:
+            if f.family == name:
+                return f
+        raise KeyError(f"PIDSearch.family: expected one of {[f.family for f in self.families]}, got {name!r}")
 
     def record(self):
         """One-line statement of what was searched and found (for evidence)."""
-        found = (f"{self.n_stabilising} stabilising PIDs found ({self.n_stabilising_samples} of the Sobol points, "
-                 f"{self.n_stabilising_starts} of the {self.starts} local-search ends), least peak torque among them "
-                 f"{self.least_peak_torque:.3g} N m" if self.n_stabilising else
-                 f"no stabilising PID found (the least unstable: max Re p = {self.closest.max_re_pole:.3g} 1/s, "
-                 f"{self.closest.stability})")
+        subs = [f for f in self.families if f.family != "PID"]
+        held = {"PD": "Ki = 0", "PI": "Kd = 0 (so no filter, N = 0)", "P": "Ki = Kd = 0"}
+        space = {"PD": "log(Kp, Kd, N)", "PI": "log(Kp, Ki)", "P": "log Kp"}
+        limits = ("; and the limits its lower edges approach, searched with the gain at exactly 0: "
+                  + ", ".join(f"{f.family} ({held.get(f.family, f.family)}: {f.samples} Sobol points in "
+                              f"{space.get(f.family, 'log space')}, {f.starts} searches)" for f in subs)
+                  if subs else "")
+        by_family = (" (" + ", ".join(f"{f.family} {f.n_stabilising}" for f in self.families) + ")"
+                     if self.families else "")
+        found = (f"{self.n_stabilising} stabilising controllers found{by_family}, "
+                 f"{self.n_stabilising_samples} of them Sobol points and {self.n_stabilising_starts} local-search "
+                 f"ends; least peak torque among them {self.least_peak_torque:.3g} N m" if self.n_stabilising else
+                 f"no stabilising PID found (nor PD, PI or P; the least unstable: {self.closest.family}, "
+                 f"max Re p = {self.closest.max_re_pole:.3g} 1/s, {self.closest.stability})")
         return (f"search over {self.box.describe()}: {self.samples} Sobol points (seed {self.seed}) and "
-                f"{self.starts} spectral-abscissa searches from the best of them, a loop counted stable only if "
-                f"every pole has Re p < -{STABILITY_TOL:g} max(1, |p|); {found}")
+                f"{self.starts} spectral-abscissa searches from the best of them{limits}; a loop counted stable "
+                f"only if every pole has Re p < -{STABILITY_TOL:g} max(1, |p|); {found}")
 
 
 # ------------------------------------------------------------------------------------------------
@@ -263,7 +388,11 @@ def loop_matrices(P_theta, gains):
     """State-space data of the closed loop theta_d -> [theta, tau] for each gain vector.
 
     States: the plant's, x_i = int e dt and x_f (theta low-passed by N / (s + N)), so that
-    Kd s / (1 + s / N) theta = Kd N (theta - x_f).
+    Kd s / (1 + s / N) theta = Kd N (theta - x_f). A term held at exactly 0 leaves its state with
+    nothing to do (x_i when Ki = 0; x_f when Kd = 0 or N = 0, where Kd N s / (s + N) = 0): that state
+    is decoupled here, with no input and the eigenvalue -1, so it stays 0 (the loop is the reduced
+    one's plus an unreachable, unobservable pole at -1, which never raises the normalised spectral
+    abscissa: that is >= -1 for every loop) and a batch may mix families. :func:`pid_loop` drops it.
 
     Parameters
     ----------
@@ -281,17 +410,19 @@ def loop_matrices(P_theta, gains):
     g = np.atleast_2d(np.asarray(gains, dtype=float))
     kp, ki, kd, N = g.T
     n, K = Ap.shape[0], g.shape[0]
-    kdN = kd * N
+    no_i, no_d = ki == 0, (kd == 0) | (N == 0)
+    kdN = np.where(no_d, 0.0, kd * N)
     A = np.zeros((K, n + 2, n + 2))
     A[:, :n, :n] = Ap - (kp + kdN)[:, None, None] * np.outer(bp, cp)
     A[:, :n, n] = ki[:, None] * bp
     A[:, :n, n + 1] = kdN[:, None] * bp
-    A[:, n, :n] = -cp
-    A[:, n + 1, :n] = N[:, None] * cp
-    A[:, n + 1, n + 1] = -N
+    A[:, n, :n] = np.where(no_i[:, None], 0.0, -cp)
+    A[:, n, n] = np.where(no_i, -1.0, 0.0)
+    A[:, n + 1, :n] = np.where(no_d[:, None], 0.0, N[:, None] * cp)
+    A[:, n + 1, n + 1] = np.where(no_d, -1.0, -N)
     b = np.zeros((K, n + 2))
     b[:, :n] = kp[:, None] * bp
-    b[:, n] = 1.0
+    b[:, n] = np.where(no_i, 0.0, 1.0)
     c_th = np.zeros((K, n + 2))
     c_th[:, :n] = cp
     c_tau = np.zeros((K, n + 2))
@@ -313,13 +444,20 @@ def pid_loop(P_theta, kp, ki, kd, derivative_filter):
         Gains of tau = Kp e + Ki int e dt - Kd s / (1 + s / N) theta.
     derivative_filter : float
         N [rad/s].
+
+    Notes
+    -----
+    A term held at exactly 0 has no state: Ki = 0 (a PD) drops x_i, Kd = 0 or N = 0 (no derivative)
+    drops x_f, so the loop's poles are those of the controller that is actually there.
     """
     _, _, _, Cp = plant_data(P_theta)
     A, b, _, c_tau, d_tau = loop_matrices(P_theta, (kp, ki, kd, derivative_filter))
+    n = Cp.shape[1]
     C = np.vstack([np.hstack([Cp, np.zeros((Cp.shape[0], 2))]), c_tau[0]])
     D = np.zeros((C.shape[0], 1))
     D[-1, 0] = d_tau[0]
-    return control.ss(A[0], b[0][:, None], C, D)
+    keep = list(range(n)) + ([n] if ki != 0 else []) + ([n + 1] if kd != 0 and derivative_filter != 0 else [])
+    return control.ss(A[0][np.ix_(keep, keep)], b[0][keep, None], C[:, keep], D)
 
 
 def spectral_abscissa(P_theta, gains):
@@ -506,13 +644,14 @@ class _Objective:
     """Batched ITAE / peak-torque evaluation on one grid, remembering the least peak torque seen
     among stabilising PIDs."""
 
-    def __init__(self, P_theta, box, theta_d, t):
+    def __init__(self, P_theta, box, theta_d, t, free=FAMILIES[0].free):
         self.P, self.box, self.theta_d, self.t = P_theta, box, theta_d, np.asarray(t, dtype=float)
+        self.free = tuple(free)
         self.least_peak, self.least_u = np.inf, None
 
     def __call__(self, u):
         u = np.atleast_2d(u)
-        theta, tau, absc = step_batch(self.P, self.box.gains(u), self.theta_d, self.t)
+        theta, tau, absc = step_batch(self.P, self.box.gains(u, self.free), self.theta_d, self.t)
         with np.errstate(invalid="ignore"):
             itae = np.trapezoid(self.t * np.abs(self.theta_d - theta), self.t, axis=1)
             peak = np.max(np.abs(tau), axis=1)
@@ -556,9 +695,110 @@ def _nelder_mead(cost, u0, max_evaluations):
     return np.clip(r.x, 0.0, 1.0), float(r.fun)
 
 
+def family_samples(samples, dim):
+    """Sobol points for a family searched in ``dim`` of the 4 log dimensions: ceil(samples ** (dim / 4)),
+    the PID's points per axis."""
+    return max(1, int(np.ceil(int(samples) ** (dim / len(GAIN_NAMES)) - 1e-9)))
+
+
+class _FamilyRun(NamedTuple):
+    """A family's :class:`FamilySearch` and the unit-cube points of its designs (to seed its limits)."""
+
+    record: FamilySearch
+    points: list
+
+
+def _search_family(plant, box, family, theta_d, t, t_tune, budget, seeds, *, samples, starts, seed, population,
+                   generations, local_evaluations):
+    """Stages A and B of :func:`tune_pid` for one :class:`Family`; ``seeds``: (k, d) extra stage-B
+    candidates in its unit cube (kept if they stabilise)."""
+    free, d = family.free, len(family.free)
+
+    def gains(u):
+        return box.gains(u, free)
+
+    def abscissa(u):
+        return spectral_abscissa(plant, gains(u))
+
+    # stage A: existence
+    n_samples = family_samples(samples, d)
+    u_s = sobol_starts(n_samples, seed, dim=d)
+    a_s = abscissa(u_s)
+    u0 = np.array(_distinct_best(u_s, a_s, int(starts)))
+    n_iter = max(1, int(local_evaluations) // (2 * len(GAIN_NAMES)))
+    uA, aA, entry, _ = compass_search(abscissa, u0, n_iter, below=-STABILITY_TOL)
+    stab_s, stab_A = a_s < -STABILITY_TOL, aA < -STABILITY_TOL
+    k_best = int(np.argmin(aA))
+    closest = evaluate_design(plant, gains(uA[k_best]), theta_d, t)
+    record = dict(family=family.name, samples=n_samples, starts=int(u0.shape[0]),
+                  n_stabilising_samples=int(stab_s.sum()), n_stabilising_starts=int(stab_A.sum()),
+                  closest=closest, closest_abscissa=float(aA[k_best]))
+    seeds = np.asarray(seeds, dtype=float).reshape(-1, d)
+    if len(seeds):
+        seeds = seeds[abscissa(seeds) < -STABILITY_TOL]
+    pool = np.vstack([u_s[stab_s], uA[stab_A], entry[stab_A], seeds])
+    if not len(pool):
+        return _FamilyRun(FamilySearch(budget_design=None, unconstrained=None, least_torque=None, **record), [])
+
+    # stage B: performance, from the stabilising points found
+    coarse = _Objective(plant, box, theta_d, t_tune, free)
+    fine = _Objective(plant, box, theta_d, t, free)
+    pool_eval = [np.concatenate(x) for x in zip(*(coarse(pool[k:k + POOL_CHUNK])
+                                                   for k in range(0, len(pool), POOL_CHUNK)))]
+    designs, points = {}, []
+    for name, b in (("budget", float(budget)), ("unconstrained", np.inf)):
+        init = _distinct_best(pool, tiered_cost(*pool_eval, b), max(5, int(population)))
+        if len(init) < 5:                        # differential evolution needs 5 members: the next most stable
+            spare = np.vstack([uA[np.argsort(aA, kind="stable")], u_s[np.argsort(a_s, kind="stable")]])
+            init += list(spare[:5 - len(init)])
+        if len(init) < 5:                        # fewer than 5 samples in all: more of a Sobol sequence
+            init += list(sobol_starts(8, seed, dim=d)[:5 - len(init)])
+        init = np.array(init)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            r = differential_evolution(lambda U: tiered_cost(*coarse(U.T), b), [(0.0, 1.0)] * d,
+                                       init=init, maxiter=int(generations), rng=np.random.default_rng(seed),
+                                       vectorized=True, updating="deferred", polish=False)
+        start = np.clip(np.atleast_1d(r.x), 0.0, 1.0)
+        if len(seeds):                           # the polish starts from the best of DE's and the seeds, on t:
+            cand = np.vstack([start, seeds])     # a limit is never reported worse than its parents' projections
+            start = cand[int(np.argmin(tiered_cost(*fine(cand), b)))]
+        u_pol, c_pol = _nelder_mead(fine.cost(b), start, int(local_evaluations))
+        dsg = evaluate_design(plant, gains(u_pol), theta_d, t)
+        designs[name] = dsg if dsg.stable and dsg.peak_torque <= b * (1 + BUDGET_RTOL) else None
+        points.append(u_pol)
+    # least peak torque among the stabilising controllers simulated (on either grid), evaluated on t
+    candidates = [x for x in designs.values() if x is not None]
+    for obj in (coarse, fine):
+        if obj.least_u is not None:
+            dsg = evaluate_design(plant, gains(obj.least_u), theta_d, t)
+            if dsg.stable:
+                candidates.append(dsg)
+                points.append(obj.least_u)
+    least = min(candidates, key=lambda x: x.peak_torque) if candidates else None
+    return _FamilyRun(FamilySearch(budget_design=designs["budget"], unconstrained=designs["unconstrained"],
+                                   least_torque=least, **record), points)
+
+
+def _project(points, parent, child):
+    """Unit-cube points of family ``parent`` on the sub-family ``child`` (its free gains a subset)."""
+    cols = [parent.free.index(i) for i in child.free]
+    return [np.asarray(u, dtype=float)[cols] for u in points]
+
+
+def _best(designs, key, order):
+    """The design of least ``key`` among ``designs`` (None skipped); on a tie the simpler family
+    (fewer free gains, then ``order``)."""
+    found = [(key(x), len(f.free), k, x) for k, (f, x) in enumerate(zip(order, designs)) if x is not None]
+    return min(found, key=lambda e: e[:3])[3] if found else None
+
+
 def tune_pid(P_theta, theta_d, t, budget, box, *, samples=16384, starts=32, seed=2026, population=40,
              generations=150, local_evaluations=400, tuning_samples=401):
     """Whether a stabilising PID exists in ``box``, and the minimum-ITAE PIDs with and without the budget.
+
+    Every family of :data:`FAMILIES` is searched (the PID over the box; the PD, PI and P with the
+    missing gains exactly 0), and the reported designs are the best over them.
 
     Parameters
     ----------
@@ -574,12 +814,12 @@ def tune_pid(P_theta, theta_d, t, budget, box, *, samples=16384, starts=32, seed
         Ranges of Kp, Ki, Kd, N.
     samples : int
         Points of the scrambled Sobol sequence over the box whose closed loops are classified
-        (config ``pid.samples``).
+        (config ``pid.samples``); a sub-family of d free gains classifies :func:`family_samples` points.
     starts : int
         Stage-A compass searches of the least spectral abscissa, from the distinct samples of least
-        abscissa (config ``pid.starts``).
+        abscissa (config ``pid.starts``), per family.
     seed : int
-        Seed of the Sobol sequence and of the differential evolution (config ``pid.seed``).
+        Seed of the Sobol sequences and of the differential evolution (config ``pid.seed``).
     population : int
         Stage-B differential-evolution population: the best distinct stabilising points found in
         stage A (config ``pid.population``).
@@ -587,7 +827,7 @@ def tune_pid(P_theta, theta_d, t, budget, box, *, samples=16384, starts=32, seed
         Its generations at most (config ``pid.generations``).
     local_evaluations : int
         Objective evaluations of each local search: the Nelder-Mead polish on ``t`` of each design;
-        stage A's compass search makes at most local_evaluations / 8 iterations of 8 trial points
+        stage A's compass search makes at most local_evaluations / 8 iterations
         (config ``pid.local_evaluations``).
     tuning_samples : int
         Samples of each differential-evolution simulation over ``t``'s span
@@ -601,52 +841,26 @@ def tune_pid(P_theta, theta_d, t, budget, box, *, samples=16384, starts=32, seed
     t_tune = np.linspace(t[0], t[-1], int(tuning_samples))
     plant = plant_data(P_theta)
     rng_seed = int(seed)
-
-    def abscissa(u):
-        return spectral_abscissa(plant, box.gains(u))
-
-    # stage A: existence
-    u_s = sobol_starts(int(samples), rng_seed)
-    a_s = abscissa(u_s)
-    u0 = np.array(_distinct_best(u_s, a_s, int(starts)))
-    n_iter = max(1, int(local_evaluations) // (2 * len(GAIN_NAMES)))
-    uA, aA, entry, _ = compass_search(abscissa, u0, n_iter, below=-STABILITY_TOL)
-    stab_s, stab_A = a_s < -STABILITY_TOL, aA < -STABILITY_TOL
-    closest = evaluate_design(plant, box.gains(uA[np.argmin(aA)]), theta_d, t)
-    record = dict(budget=float(budget), box=box, samples=int(samples), starts=int(u0.shape[0]), seed=rng_seed,
-                  n_stabilising_samples=int(stab_s.sum()), n_stabilising_starts=int(stab_A.sum()))
-    if not (np.any(stab_A) or np.any(stab_s)):
-        return PIDSearch(None, None, None, closest, **record)
-
-    # stage B: performance, from the stabilising points found
-    pool = np.vstack([u_s[stab_s], uA[stab_A], entry[stab_A]])
-    coarse, fine = _Objective(plant, box, theta_d, t_tune), _Objective(plant, box, theta_d, t)
-    pool_eval = [np.concatenate(x) for x in zip(*(coarse(pool[k:k + POOL_CHUNK])
-                                                   for k in range(0, len(pool), POOL_CHUNK)))]
-    designs = {}
-    for name, b in (("budget", float(budget)), ("unconstrained", np.inf)):
-        init = _distinct_best(pool, tiered_cost(*pool_eval, b), max(5, int(population)))
-        if len(init) < 5:                        # differential evolution needs 5 members: the next most stable
-            spare = np.vstack([uA[np.argsort(aA, kind="stable")], u_s[np.argsort(a_s, kind="stable")]])
-            init += list(spare[:5 - len(init)])
-        init = np.array(init)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            r = differential_evolution(lambda U: tiered_cost(*coarse(U.T), b), [(0.0, 1.0)] * len(GAIN_NAMES),
-                                       init=init, maxiter=int(generations), rng=np.random.default_rng(rng_seed),
-                                       vectorized=True, updating="deferred", polish=False)
-        u_pol, c_pol = _nelder_mead(fine.cost(b), np.clip(r.x, 0.0, 1.0), int(local_evaluations))
-        d = evaluate_design(plant, box.gains(u_pol), theta_d, t)
-        designs[name] = d if d.stable and d.peak_torque <= b * (1 + BUDGET_RTOL) else None
-    # least peak torque among the stabilising PIDs simulated (on either grid), evaluated on t
-    candidates = [d for d in designs.values() if d is not None]
-    for obj in (coarse, fine):
-        if obj.least_u is not None:
-            d = evaluate_design(plant, box.gains(obj.least_u), theta_d, t)
-            if d.stable:
-                candidates.append(d)
-    least = min(candidates, key=lambda d: d.peak_torque) if candidates else None
-    return PIDSearch(designs["budget"], designs["unconstrained"], least, closest, **record)
+    settings = dict(samples=int(samples), starts=int(starts), seed=rng_seed, population=int(population),
+                    generations=int(generations), local_evaluations=int(local_evaluations))
+    runs = {}
+    for fam in FAMILIES:
+        parents = {f.name: f for f in FAMILIES}
+        seeds = [u for p in PARENTS[fam.name] for u in _project(runs[p].points, parents[p], fam)]
+        runs[fam.name] = _search_family(plant, box, fam, theta_d, t, t_tune, float(budget), seeds, **settings)
+    fams = tuple(runs[f.name].record for f in FAMILIES)
+    budget_design = _best([f.budget_design for f in fams], lambda x: x.itae, FAMILIES)
+    unconstrained = _best([f.unconstrained for f in fams], lambda x: x.itae, FAMILIES)
+    least = _best([f.least_torque for f in fams], lambda x: x.peak_torque, FAMILIES)
+    closest = min(fams, key=lambda f: f.closest_abscissa).closest
+    at_edge = tuple((name, g, side) for name, x in (("budget", budget_design), ("unconstrained", unconstrained),
+                                                    ("least_torque", least)) if x is not None
+                    for g, side in box.edges(x.gains))
+    pid_run = runs[FAMILIES[0].name].record
+    return PIDSearch(budget_design, unconstrained, least, closest, budget=float(budget), box=box,
+                     samples=pid_run.samples, starts=pid_run.starts, seed=rng_seed,
+                     n_stabilising_samples=sum(f.n_stabilising_samples for f in fams),
+                     n_stabilising_starts=sum(f.n_stabilising_starts for f in fams), families=fams, at_edge=at_edge)
 
 
 def total_variation_excess(y):

@@ -24,9 +24,14 @@ class StepMetrics:
     settling_time : float
         Last time |y - target| > 2 % of the target [s].
     ss_error : float
-        target - y(t_end), in the units of y.
+        Steady-state error, in the units of y: target - the exact final value when one was given
+        (``final_value`` of :func:`step_metrics`), else target - y(t_end); inf when unbounded.
     bounded : bool
         False when the response grows without bound (closed loop unstable).
+    horizon_error : float
+        target - y(t_end), the error at the end of the horizon (inf when unbounded).
+    final_value : float
+        The exact final value ``ss_error`` rests on; NaN when none was given (or unbounded).
     """
 
     overshoot: float
@@ -34,13 +39,40 @@ class StepMetrics:
     settling_time: float
     ss_error: float
     bounded: bool
+    horizon_error: float = np.inf
+    final_value: float = np.nan
 
 
-def step_metrics(t, y, target, stable):
-    """Metrics of ``y`` on ``t`` for a step to ``target``; ``stable`` from the closed-loop poles."""
+def step_metrics(t, y, target, stable, final_value=None):
+    """Metrics of ``y`` on ``t`` for a step to ``target``; ``stable`` from the closed-loop poles.
+
+    Parameters
+    ----------
+    t, y : array_like
+        Time grid [s] and the response on it.
+    target : float
+        The step.
+    stable : bool
+        Whether the closed loop is stable (by its poles).
+    final_value : float, optional
+        The exact final value lim y(t) of the stable loop (:func:`final_value`, the DC gain times
+        the step); ``ss_error`` is target - final_value. Without it, ``ss_error`` is the error at the
+        end of the horizon, which is a steady-state error only if the loop has settled by then.
+
+    Returns
+    -------
+    StepMetrics
+
+    Raises
+    ------
+    ValueError
+        If ``final_value`` is given for a stable loop and is not a finite number.
+    """
     y = np.asarray(y, dtype=float)
     if not stable or not np.all(np.isfinite(y)):
         return StepMetrics(np.inf, np.inf, np.inf, np.inf, False)
+    if final_value is not None and not np.isfinite(final_value):
+        raise ValueError(f"step_metrics: final_value: expected a finite number, got {final_value!r}")
     over = 100.0 * (np.max(y) - target) / target
     def first(level):
         k = np.flatnonzero(y >= level * target)
@@ -48,7 +80,94 @@ def step_metrics(t, y, target, stable):
     rise = first(0.9) - first(0.1)
     outside = np.flatnonzero(np.abs(y - target) > 0.02 * abs(target))
     settle = t[outside[-1]] if outside.size else 0.0
-    return StepMetrics(float(over), float(rise), float(settle), float(target - y[-1]), True)
+    e_h = float(target - y[-1])
+    if final_value is None:
+        return StepMetrics(float(over), float(rise), float(settle), e_h, True, e_h)
+    return StepMetrics(float(over), float(rise), float(settle), float(target - final_value), True, e_h,
+                       float(final_value))
+
+
+def dc_gain(sys):
+    """DC gain C (-A)^{-1} B + D of ``sys`` (outputs, inputs), by one linear solve (no simulation).
+
+    Raises
+    ------
+    ValueError
+        If A is singular (a pole at s = 0: no DC gain).
+    """
+    sys = control.ss(sys)
+    A, B, C, D = (np.asarray(M, dtype=float) for M in (sys.A, sys.B, sys.C, sys.D))
+    if A.shape[0] == 0:
+        return D.copy()
+    try:
+        return C @ np.linalg.solve(-A, B) + D
+    except np.linalg.LinAlgError:
+        raise ValueError(f"dc_gain: expected a system without a pole at s = 0, got a singular A "
+                         f"({A.shape[0]} states)") from None
+
+
+def final_value(sys, u):
+    """Exact final value lim_{t -> inf} y(t) of a stable ``sys`` from rest for the constant input ``u``:
+    (C (-A)^{-1} B + D) u by the final-value theorem (:func:`dc_gain`).
+
+    Parameters
+    ----------
+    sys : control.LTI
+        Stable (every pole in the open left half-plane, :func:`~replication.robust.lti.stability_class`).
+    u : array_like
+        Constant input (inputs,).
+
+    Returns
+    -------
+    numpy.ndarray
+        (outputs,).
+
+    Raises
+    ------
+    ValueError
+        If ``sys`` is not stable (no final value), or ``u`` has the wrong length.
+    """
+    sys = control.ss(sys)
+    u = np.atleast_1d(np.asarray(u, dtype=float))
+    if u.shape != (sys.ninputs,):
+        raise ValueError(f"final_value: expected an input of {sys.ninputs} values, got shape {u.shape}")
+    poles = np.linalg.eigvals(np.asarray(sys.A, dtype=float))
+    cls = stability_class(poles)
+    if cls != "stable":
+        raise ValueError(f"final_value: expected a stable system (the final-value theorem), got one that is {cls} "
+                         f"(max Re p = {np.max(poles.real):.3g} 1/s)")
+    return dc_gain(sys) @ u
+
+
+def slowest_time_constant(poles):
+    """Time constant -1 / max Re p [s] of the slowest pole of a stable loop (0 without poles).
+
+    Raises
+    ------
+    ValueError
+        If some pole is not in the open left half-plane.
+    """
+    p = np.asarray(poles, dtype=complex)
+    if p.size == 0:
+        return 0.0
+    if stability_class(p) != "stable":
+        raise ValueError(f"slowest_time_constant: expected stable poles, got max Re p = {np.max(p.real):.3g} 1/s")
+    return float(-1.0 / np.max(p.real))
+
+
+def steady_state_note(time_constant, horizon, horizon_error, unit_scale=1.0, unit=""):
+    """Evidence on the error at the end of the horizon of a stable loop whose exact final value is known.
+
+    Returns ``"after the H s horizon the error is still E"`` and, when the slowest pole's time constant
+    exceeds the horizon, that the loop is too slow for the horizon to show a steady state.
+    """
+    e = f"{unit_scale * horizon_error:.3g}{(' ' + unit) if unit else ''}"
+    if time_constant > horizon:
+        return (f"after the {horizon:g} s horizon the error is {e}, but the loop's slowest pole has time constant "
+                f"{time_constant:.3g} s, longer than the horizon: within it the response is not in a steady state, "
+                "so the steady-state error is the exact final value's")
+    return (f"after the {horizon:g} s horizon the error is {e} (slowest pole's time constant {time_constant:.3g} s, "
+            "within the horizon)")
 
 
 def time_grid(horizon, n_steps):
@@ -225,3 +344,15 @@ def responses_many(G_loops, K, theta_d, grids, chunk=64):
             for i, (y, uu) in enumerate(zip(ys, us)):
                 out[i][j] = (stable[i], y[0], y[1], np.sum(uu, axis=0))
     return out
+
+
+def exact_final_angle(G_loop, K, theta_d, stable):
+    """Exact final value of theta for the step r = [theta_d, 0] of a stable physical loop, theta_d T(0)[0, 0]
+    (T = G K (I + G K)^-1, T(0) by a linear solve: :func:`dc_gain`; the
+    final-value theorem holds since the loop is stable, as ``stable`` says by the rule of
+    :func:`responses`), and the slowest closed-loop pole's time constant
+    [s]; (None, None) when the loop is not stable."""
+    if not stable:
+        return None, None
+    fv = float(theta_d * dc_gain(closed_loop_maps(G_loop, K)["T"])[0, 0])
+    return fv, slowest_time_constant(closed_loop_poles(G_loop, K))

@@ -10,7 +10,8 @@ from ..analysis.pid import SearchBox, pid_loop, total_variation_excess, tune_pid
 from ..claims.readings import axis_values, is_literal
 from ..claims.registry import entry
 from ..tables import quantities_frame, quantity_row
-from ..analysis.timeresp import responses, simulate, time_grid
+from ..analysis.timeresp import (final_value, responses, simulate, slowest_time_constant, steady_state_note,
+                                 time_grid)
 from .chain import arm_geometry, consistent_arm_outputs, loop_cases, published_controllers
 from . import paper
 from ..settings import settings
@@ -30,24 +31,45 @@ PID_QUANTITIES = ("pid_kp", "pid_has_ss_error", "pid_angle_more_oscillatory", "p
 
 
 def _gains_row(reading, design, d, search):
-    """One row of the ``gains`` table: a design of :func:`tune_pid` (None: not found) and the search record."""
+    """One row of the ``gains`` table: a design of :func:`tune_pid` (None: not found) and the search record;
+    ``family`` PID, PD (Ki = 0), PI (Kd = 0, N = 0) or P, ``at_edge`` its gains on an edge of the box
+    (e.g. ``kp:max``, :attr:`~replication.analysis.pid.PIDSearch.at_edge`)."""
     if d is None:
-        vals = {"kp": np.nan, "ki": np.nan, "kd": np.nan, "N": np.nan, "itae": np.inf, "peak_torque": np.inf,
-                "stable": False, "stability": "none found", "max_re_pole": np.nan}
+        vals = {"family": "none", "kp": np.nan, "ki": np.nan, "kd": np.nan, "N": np.nan, "itae": np.inf,
+                "peak_torque": np.inf, "stable": False, "stability": "none found", "max_re_pole": np.nan,
+                "at_edge": ""}
     else:
-        vals = {"kp": d.kp, "ki": d.ki, "kd": d.kd, "N": d.N, "itae": d.itae, "peak_torque": d.peak_torque,
-                "stable": d.stable, "stability": d.stability, "max_re_pole": d.max_re_pole}
+        vals = {"family": d.family, "kp": d.kp, "ki": d.ki, "kd": d.kd, "N": d.N, "itae": d.itae,
+                "peak_torque": d.peak_torque, "stable": d.stable, "stability": d.stability,
+                "max_re_pole": d.max_re_pole,
+                "at_edge": " ".join(f"{g}:{side}" for g, side in search.edges_of(design))}
     return {**axis_values(reading), "design": design, **vals, "budget": search.budget,
             "n_stabilising": search.n_stabilising, "least_peak_torque": search.least_peak_torque}
 
 
 def _describe(d, box):
-    """Gains and step metrics of a design, with the gains that sit on the search box."""
-    bounds = box.at_bounds(d.gains)
-    return (f"Kp = {d.kp:.4g}, Ki = {d.ki:.4g}, Kd = {d.kd:.4g}, N = {d.N:.4g} rad/s "
+    """Gains and step metrics of a design, with the gains that sit on an edge of the search box."""
+    edges = box.describe_edges(d.gains)
+    gains = (f"Kp = {d.kp:.4g}, Ki = {d.ki:.4g}, Kd = {d.kd:.4g}, N = {d.N:.4g} rad/s" if d.kd != 0 else
+             f"Kp = {d.kp:.4g}, Ki = {d.ki:.4g}, Kd = 0 (no derivative, so no filter)")
+    return (f"{d.family}: {gains} "
             f"(ITAE {d.itae:.4g} rad s^2, peak |tau| {d.peak_torque:.3g} N m, max Re p = {d.max_re_pole:.3g} 1/s"
             + (f", barely stable: decay time constant {-1 / d.max_re_pole:.3g} s" if -1e-3 < d.max_re_pole < 0 else "")
-            + (f"; on the search box: {', '.join(bounds)}" if bounds else "") + ")")
+            + (f"; {', '.join(edges)}: an optimum on the edge of its search box is a finding about the box, "
+               "not a result" if edges else "") + ")")
+
+
+def _by_family(search, attr):
+    """Evidence: each family's best design ``attr`` (``budget_design`` or ``unconstrained``) by its ITAE."""
+    out = []
+    for f in search.families:
+        d = getattr(f, attr)
+        if d is None:
+            out.append(f"{f.family} {'none stabilising' if not f.n_stabilising else 'none within the budget'}")
+        else:
+            edges = search.box.describe_edges(d.gains)
+            out.append(f"{f.family} ITAE {d.itae:.4g} rad s^2" + (f" ({', '.join(edges)})" if edges else ""))
+    return "; ".join(out)
 
 
 def compute(config, parameters, coefficients, registry=None):
@@ -56,9 +78,14 @@ def compute(config, parameters, coefficients, registry=None):
     ``curves`` (literal plant reading, the budget design).
 
     The claims use the budget design: the minimum-ITAE stabilising PID with peak |tau| within the
-    torque budget. When the search finds stabilising PIDs but none within the budget, they are
-    undefined and the evidence gives the least peak torque found against the budget and the best PID
-    without the budget (one needing more than the budget is not the practical PID of App. C).
+    torque budget, over the PID and the limits its box approaches (PD, PI, P: see
+    :func:`~replication.analysis.pid.tune_pid`). Its steady-state error is the exact final value of the
+    stable loop (theta_d (1 - T(0)), the final-value theorem), the error at the end of the horizon
+    being evidence; a gain on a finite edge of the box is stated in the evidence, and ``pid_kp`` is
+    undefined when Kp is (its value would be the bound). When the search finds stabilising PIDs but
+    none within the budget, they are undefined and the evidence gives the least peak torque found
+    against the budget and the best PID without the budget (one needing more than the budget is not
+    the practical PID of App. C).
     """
     config = settings(config)
     Kh = published_controllers(registry)["eq44"]
@@ -113,15 +140,29 @@ def compute(config, parameters, coefficients, registry=None):
             for q in PID_QUANTITIES:
                 rows.append(quantity_row(q, UNDEFINED, pr, evidence=ev))
             continue
-        method = (f"{objective} with {limit}: {_describe(tun, box)}; without the budget: "
+        method = (f"{objective} with {limit}: {_describe(tun, box)} (best of each family within the budget: "
+                  f"{_by_family(search, 'budget_design')}); without the budget: "
                   + (_describe(free, box) if free is not None else "none found") + f"; {search.record()}")
-        rows.append(quantity_row("pid_kp", tun.kp, pr, evidence=method))
-        y = simulate(pid_loop(arm, *tun.gains), t, np.full((1, t.size), theta_d))
+        if "kp" in dict(box.edges(tun.gains)):   # the value would be the box's bound, not a result
+            rows.append(quantity_row("pid_kp", UNDEFINED, pr, evidence=(
+                f"the budget design's Kp = {tun.kp:.4g} is at the edge of the searched box [{box.kp[0]:g}, "
+                f"{box.kp[1]:g}] N m/rad: its value is the box's bound, a finding about the box, not a result; "
+                f"{method}")))
+        else:
+            rows.append(quantity_row("pid_kp", tun.kp, pr, evidence=method))
+        loop = pid_loop(arm, *tun.gains)
+        y = simulate(loop, t, np.full((1, t.size), theta_d))
         th_p, tip_p, tau_p = y[0], y[1], y[2]
-        e_ss = theta_d - th_p[-1]
+        # the steady-state error of the stable loop is exact, by the final-value theorem: theta_d (1 - T(0)),
+        # T(0) = C (-A)^-1 B + D; the error at the end of the horizon is evidence only (the loop may be far slower)
+        e_ss = theta_d - float(final_value(loop, [theta_d])[0])
+        note = steady_state_note(slowest_time_constant(np.linalg.eigvals(loop.A)), horizon, theta_d - th_p[-1],
+                                 np.rad2deg(1.0), "deg")
         rows.append(quantity_row("pid_has_ss_error", bool(abs(e_ss) > sp["ss_error_fraction"] * theta_d), pr,
-                                 evidence=f"PID steady-state error {np.rad2deg(e_ss):.3g} deg after {horizon:g} s "
-                                          f"(error if > {100 * sp['ss_error_fraction']:g} % of theta_d); {method}"))
+                                 evidence=f"PID steady-state error {np.rad2deg(e_ss):.3g} deg, the exact final value "
+                                          f"of the stable loop (the design is a {tun.family}), theta_d (1 - T(0)) "
+                                          f"with T(0) = C (-A)^-1 B + D of theta_d -> theta (error if > "
+                                          f"{100 * sp['ss_error_fraction']:g} % of theta_d); {note}; {method}"))
         if s_r:
             osc_a = total_variation_excess(th_p) > total_variation_excess(th_r)
             osc_t = total_variation_excess(tip_p) > total_variation_excess(tip_r)

@@ -16,7 +16,7 @@ from ..model.plant import plant_ss
 from ..claims.readings import is_literal
 from ..claims.registry import entry
 from ..tables import quantities_frame, quantity_row
-from ..analysis.timeresp import decays, responses, step_metrics, time_grid
+from ..analysis.timeresp import decays, exact_final_angle, responses, steady_state_note, step_metrics, time_grid
 from . import paper
 from .chain import NO_PERTURBATION, consistent_loop_plant, loop_cases, published_controllers, replace_modes
 from ..settings import settings
@@ -85,6 +85,20 @@ NO_ANGLE = {"literal": lambda case: ("the literal loop (unity feedback of Eq. 41
             "modal": _modal_no_angle}
 
 
+def ss_error_evidence(m, theta_d, time_constant, horizon):
+    """Evidence of the steady-state error of the metrics ``m`` of a stable loop (from its exact final value)."""
+    return (f"steady-state error from the exact final value of the stable loop, theta_d (1 - T(0)) with T(0) "
+            f"= C (-A)^-1 B + D of theta_d -> theta: {np.rad2deg(m.ss_error):.3g} deg (1 - T(0) = "
+            f"{m.ss_error / theta_d:.3g}); "
+            + steady_state_note(time_constant, horizon, m.horizon_error, np.rad2deg(1.0), "deg"))
+
+
+def grid_accuracy(t, value):
+    """Relative accuracy of a time read off the simulation grid ``t`` (a first crossing is located to one
+    step): dt / value (NaN for a value that is not positive and finite)."""
+    return float((t[1] - t[0]) / value) if np.isfinite(value) and value > 0 else np.nan
+
+
 def spec_met(m, theta_d, sp):
     return bool(m.bounded and m.overshoot <= sp["overshoot"] and m.rise_time <= sp["rise_time"]
                 and abs(m.ss_error) <= sp["ss_error_fraction"] * theta_d)
@@ -112,29 +126,36 @@ def compute(config, parameters, coefficients, registry=None):
                 rows.append(quantity_row("higher_modes_negligible", UNDEFINED, {"loop": loop}, evidence=ev))
             continue
         s_n, th_n, tip_n, tau_n = responses(Gl, Ks["eq44"], theta_d, t)
-        m_n = step_metrics(t, th_n, theta_d, s_n)
+        fv_n, tc_n = exact_final_angle(Gl, Ks["eq44"], theta_d, s_n)
+        m_n = step_metrics(t, th_n, theta_d, s_n, final_value=fv_n)
         if Gpl is not None:
             s_p, th_p, tip_p, tau_p = responses(Gpl, Ks["eq44"], theta_d, t)
-            m_p = step_metrics(t, th_p, theta_d, s_p)
+            fv_p, tc_p = exact_final_angle(Gpl, Ks["eq44"], theta_d, s_p)
+            m_p = step_metrics(t, th_p, theta_d, s_p, final_value=fv_p)
         why = (f"closed loop with Eq. 44 is {'stable' if s_n else 'unstable'} (nominal) / "
                + (f"{'stable' if s_p else 'unstable'} (perturbed)" if Gpl is not None else "no perturbed plant")
                + f"; max Re nominal {closed_loop_poles(Gl, Ks['eq44']).real.max():.3g}")
+        ess_n = why + ("; " + ss_error_evidence(m_n, theta_d, tc_n, tr["horizon"]) if m_n.bounded else "")
         rows.append(quantity_row("overshoot_nominal", m_n.overshoot, r, evidence=why))
-        rows.append(quantity_row("rise_time_nominal", m_n.rise_time, r, evidence=why))
+        rows.append(quantity_row("rise_time_nominal", m_n.rise_time, r, evidence=why,
+                                 accuracy=grid_accuracy(t, m_n.rise_time)))
         rows.append(quantity_row("ss_error_nominal", np.rad2deg(m_n.ss_error) if m_n.bounded else np.inf, r,
-                                 evidence=why))
+                                 evidence=ess_n))
         rows.append(quantity_row("settling_time_nominal", m_n.settling_time, r, evidence=why))
         peak_n = float(np.max(np.abs(tau_n))) if s_n else np.inf
         rows.append(quantity_row("peak_torque_nominal", peak_n, r, evidence=why))
         spec_txt = (f"spec: overshoot <= {sp['overshoot']:g} %, rise <= {sp['rise_time']:g} s, "
-                    f"|e_ss| <= {100 * sp['ss_error_fraction']:g} % of theta_d; ")
-        rows.append(quantity_row("spec_met_nominal", spec_met(m_n, theta_d, sp), r, evidence=spec_txt + why))
+                    f"|e_ss| <= {100 * sp['ss_error_fraction']:g} % of theta_d (e_ss from the exact final value of a "
+                    "stable loop); ")
+        rows.append(quantity_row("spec_met_nominal", spec_met(m_n, theta_d, sp), r, evidence=spec_txt + ess_n))
         if Gpl is None:
             for q in ("spec_met_perturbed", "tip_perturbed_larger", "torque_perturbed_larger"):
                 rows.append(quantity_row(q, UNDEFINED, r, evidence=NO_PERTURBATION))
         else:
+            ess_p = why + ("; perturbed: " + ss_error_evidence(m_p, theta_d, tc_p, tr["horizon"])
+                           if m_p.bounded else "")
             rows.append(quantity_row("spec_met_perturbed", spec_met(m_p, theta_d, sp), r,
-                                     evidence=spec_txt + why))
+                                     evidence=spec_txt + ess_p))
         rows.append(quantity_row("tip_vibration_suppressed", bool(s_n and decays(t, tip_n)), r, evidence=why))
         if Gpl is not None and s_n and s_p:
             rms_n, rms_p = np.sqrt(np.mean(tip_n ** 2)), np.sqrt(np.mean(tip_p ** 2))
