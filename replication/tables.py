@@ -21,8 +21,15 @@ from .manifests import manifest_path, table_problem
 
 QUANTITY_COLUMNS = ("quantity", "index") + ALL_AXES + ("value", "text", "evidence")
 
+#: Optional columns of a quantities table (NaN when a stage does not state them; a table without them reads
+#: with NaN): ``margin``, for a truth value, the relative distance of the number it is decided from to its
+#: threshold (e.g. |e / tol - 1| for "e <= tol"); ``accuracy``, the relative numerical accuracy of the method
+#: that produced the value (a refined peak's location, a bisection's or an iteration's tolerance). A claim
+#: row whose margin to a status boundary is within its accuracy is fragile (:mod:`replication.claims.evaluate`).
+ACCURACY_COLUMNS = ("margin", "accuracy")
 
-def quantity_row(quantity, value, reading=None, index=0, evidence=""):
+
+def quantity_row(quantity, value, reading=None, index=0, evidence="", margin=math.nan, accuracy=math.nan):
     """One row of a quantities table.
 
     Parameters
@@ -37,6 +44,10 @@ def quantity_row(quantity, value, reading=None, index=0, evidence=""):
         E.g. the mode number; 0 when not indexed.
     evidence : str
         What the value rests on.
+    margin : float, optional
+        For a truth value: the relative distance of the number it is decided from to its threshold.
+    accuracy : float, optional
+        Relative numerical accuracy of the method that produced the value (or the number behind it).
     """
     reading = reading or {}
     row = {"quantity": quantity, "index": int(index)}
@@ -49,12 +60,13 @@ def quantity_row(quantity, value, reading=None, index=0, evidence=""):
     else:
         row["value"], row["text"] = float(value), ""
     row["evidence"] = evidence
+    row["margin"], row["accuracy"] = float(margin), float(accuracy)
     return row
 
 
 def quantities_frame(rows):
     """A quantities DataFrame with the standard columns, in order."""
-    return pd.DataFrame(list(rows), columns=list(QUANTITY_COLUMNS))
+    return pd.DataFrame(list(rows), columns=list(QUANTITY_COLUMNS + ACCURACY_COLUMNS))
 
 
 def read_quantities(path):
@@ -68,8 +80,11 @@ def read_quantities(path):
     """
     df = read_table(path, columns=QUANTITY_COLUMNS,
                     dtype={a: str for a in ALL_AXES} | {"text": str, "evidence": str},
-                    keep_default_na=False, na_values={"value": ["", "nan", "NaN"]})
-    for col in ("value", "index"):
+                    keep_default_na=False, na_values={c: ["", "nan", "NaN"] for c in ("value",) + ACCURACY_COLUMNS})
+    for col in ACCURACY_COLUMNS:
+        if col not in df.columns:
+            df[col] = np.nan
+    for col in ("value", "index") + ACCURACY_COLUMNS:
         if not pd.api.types.is_numeric_dtype(df[col]):
             raise TableError(f"table {path}: column {col!r}: expected numbers, got {df[col].dtype} "
                              f"(e.g. {df[col].iloc[0]!r})")

@@ -165,3 +165,44 @@ def compare(published, replicated, rule, rel_tol=DEFAULT_REL_TOL, available=True
                           f"differs by {100 * rel_err:+.2f} %, within {100 * rel_tol:g} %")
     return Comparison("discrepant", shown, abs_err, rel_err,
                       f"differs by {100 * rel_err:+.2f} %, outside {100 * rel_tol:g} %")
+
+
+def decision_margin(published, replicated, rule, rel_tol=DEFAULT_REL_TOL):
+    """Relative distance of a numeric replicated value from the nearest boundary at which its status would
+    change (the fragility of the status, against the method's accuracy).
+
+    ``digits``: those edges of the printed value's rounding interval (reproduced) and of the ``close``
+    band published (1 +- rel_tol) at which the status changes; ``at_most`` / ``below``: the published
+    value itself. The distance is
+    |replicated - boundary| / |replicated| (the boundary's magnitude when the value is 0).
+
+    Returns
+    -------
+    float
+        NaN for a rule without a numeric boundary (``holds``, ``category``: their stages state the margin
+        of the number they are decided from), for an undefined or non-finite value, or when the paper
+        gives no value.
+    """
+    if published is None or rule not in ("digits", "at_most", "below"):
+        return math.nan
+    if isinstance(replicated, str) or replicated is None:
+        return math.nan
+    rep = float(replicated)
+    if not math.isfinite(rep):
+        return math.nan
+    pub = parse_number(published)
+    if rule in ("at_most", "below"):
+        bounds = [pub]
+    else:
+        half = 0.5 * 10.0 ** (-printed_decimals(published))
+        centre = round_printed(pub, printed_decimals(published))
+        bounds = [centre - half, centre + half]
+        bounds += [pub * (1 - rel_tol), pub * (1 + rel_tol)] if pub != 0 else [-rel_tol * 2 * half, rel_tol * 2 * half]
+        # keep the points where the status does change (the close band can lie inside the rounding interval)
+        eps = 1e-9 * max(abs(pub), half)
+        bounds = [b for b in bounds if compare(published, b - eps, rule, rel_tol).status
+                  != compare(published, b + eps, rule, rel_tol).status]
+    if not bounds:
+        return math.nan
+    scale = abs(rep) if rep != 0 else max(abs(b) for b in bounds) or 1.0
+    return float(min(abs(rep - b) for b in bounds) / scale)

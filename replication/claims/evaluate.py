@@ -10,12 +10,46 @@ import math
 import numpy as np
 import pandas as pd
 
-from .compare import DEFAULT_REL_TOL, UNDEFINED, compare
+from .compare import DEFAULT_REL_TOL, UNDEFINED, compare, decision_margin
 from .readings import ALL_AXES, ANY, label, literal_mask
 
 CLAIM_COLUMNS = ("id", "location", "quantity", "reading", "published", "replicated", "unit",
                  "status", "rule", "kind", "stage", "abs_error", "rel_error", "reason",
-                 "evidence", "note") + ALL_AXES
+                 "evidence", "note", "margin", "accuracy", "fragile") + ALL_AXES
+
+
+#: Relative accuracy assumed for a value whose stage states none: a direct computation in double precision
+#: (a closed form, a root, the eigenvalues or a linear solve of well-conditioned data). Stages that iterate,
+#: optimise, search or sample state their own (``accuracy`` of :func:`replication.tables.quantity_row`).
+DEFAULT_ACCURACY = 1e-9
+
+
+def fragility(entry, value, status, quantity_row, rel_tol):
+    """(margin, accuracy, fragile) of one claim row.
+
+    ``margin`` is the relative distance from the status boundary: computed from the value for the numeric
+    rules (:func:`replication.claims.compare.decision_margin`), the stage's own ``margin`` for truth values
+    and categories; ``accuracy`` is the stage's stated relative accuracy of the method. The row is fragile
+    when both are known and margin <= accuracy: rounding within the method's accuracy could change its
+    status (:data:`DEFAULT_ACCURACY` when the stage states none but the margin is known). Rows that are not
+    determinable or pending have no margin."""
+    if status in ("not-determinable", "pending"):
+        return math.nan, math.nan, False
+    m = decision_margin(entry.published, value, entry.rule, rel_tol)
+    if math.isnan(m):
+        m = _num(quantity_row.get("margin", math.nan))
+    acc = _num(quantity_row.get("accuracy", math.nan))
+    if math.isnan(acc) and math.isfinite(m):
+        acc = DEFAULT_ACCURACY
+    return m, acc, bool(math.isfinite(m) and math.isfinite(acc) and m <= acc)
+
+
+def _num(x):
+    try:
+        x = float(x)
+    except (TypeError, ValueError):
+        return math.nan
+    return x
 
 
 def _replicated_value(row, rule):
@@ -29,7 +63,7 @@ def _replicated_value(row, rule):
     return row["text"]
 
 
-def _row(entry, reading_axes, comparison, evidence):
+def _row(entry, reading_axes, comparison, evidence, fragile=(math.nan, math.nan, False)):
     axes = {a: reading_axes.get(a, ANY) for a in ALL_AXES}
     return {"id": entry.id, "location": entry.location, "quantity": entry.quantity,
             "reading": label(axes), "published": "" if entry.published is None else entry.published,
@@ -37,7 +71,8 @@ def _row(entry, reading_axes, comparison, evidence):
             "rule": entry.rule, "kind": entry.kind, "stage": entry.stage or "",
             "abs_error": comparison.abs_error, "rel_error": comparison.rel_error,
             "reason": comparison.reason, "evidence": evidence,
-            "note": entry.missing or entry.note or "", **axes}
+            "note": entry.missing or entry.note or "", "margin": fragile[0], "accuracy": fragile[1],
+            "fragile": bool(fragile[2]), **axes}
 
 
 def merge_extensions(quantities, extends):
@@ -115,7 +150,7 @@ def evaluate_claims(registry, quantities, rel_tol=DEFAULT_REL_TOL):
                             reason="the paper does not give this value; shown is the project's choice")
             else:
                 c = compare(e.published, value, e.rule, tol)
-            rows.append(_row(e, reading, c, q["evidence"]))
+            rows.append(_row(e, reading, c, q["evidence"], fragility(e, value, c.status, q, tol)))
     return pd.DataFrame(rows, columns=list(CLAIM_COLUMNS))
 
 
@@ -136,7 +171,7 @@ def status_counts(claims):
 
 #: Columns of ``results/verdicts.csv``: one row per claim across its readings.
 VERDICT_COLUMNS = ("id", "location", "literal_status", "best_status", "best_reading", "worst_status",
-                   "worst_reading", "n_readings", "n_determined", "flipped_by")
+                   "worst_reading", "n_readings", "n_determined", "flipped_by", "n_fragile")
 
 
 def _flipping_axes(rows):
@@ -163,7 +198,8 @@ def verdicts(claims, baseline_reading):
     literal reading (:func:`literal_rows`). ``n_determined`` counts the rows whose status is neither
     not-determinable nor pending. ``flipped_by`` lists the axes that alone change the status: two rows
     with different statuses that differ in that axis and in no other axis both rows have ("*", an axis
-    that does not apply, matches any option), "; "-separated.
+    that does not apply, matches any option), "; "-separated. ``n_fragile`` counts the rows whose status is
+    within the method's accuracy of changing (:func:`fragility`).
 
     Parameters
     ----------
@@ -199,5 +235,7 @@ def verdicts(claims, baseline_reading):
                     "worst_status": worst["status"], "worst_reading": worst["reading"],
                     "n_readings": len(rows),
                     "n_determined": int((~rows["status"].isin(["not-determinable", "pending"])).sum()),
-                    "flipped_by": "; ".join(_flipping_axes(rows))})
+                    "flipped_by": "; ".join(_flipping_axes(rows)),
+                    "n_fragile": int(rows["fragile"].map(lambda x: str(x).lower() == "true").sum())
+                    if "fragile" in rows else 0})
     return pd.DataFrame(out, columns=list(VERDICT_COLUMNS))

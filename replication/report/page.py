@@ -260,6 +260,7 @@ def build_context(claims, registry, config, figures, commit="unknown", generated
             "table": f"results/{e.stage}/quantities.csv", "source_quantity": e.replicated.get("quantity", ""),
             "across": [(s, int(across[s])) for s in STATUSES if s in across],
             "n_readings": len(rows),
+            "n_fragile": int(rows["fragile"].map(lambda x: str(x).lower() == "true").sum()) if "fragile" in rows else 0,
             "rows": rows.to_dict("records"),
         })
     readings = []
@@ -296,6 +297,7 @@ def build_context(claims, registry, config, figures, commit="unknown", generated
         "timings": timings or {},
         "all_counts": status_counts(claims),
         "n_claims": len(summary), "n_rows": len(claims), "statuses": STATUSES,
+        "n_fragile": sum(c["n_fragile"] for c in summary),
         "summary": summary, "inputs": inputs, "readings": readings,
         "rel_tol": config["comparison"]["rel_tol"],
         "figures": [{"key": k, "caption": captions[k].caption if k in captions else k, "src": _data_uri(p),
@@ -380,10 +382,13 @@ def stage_tables(t, config):
                         "peak_frequency", "crossing_frequency", "destabilizing", "box_split"]]))
     pg = t["pid_gains"]
     if len(pg):
-        cols = [c for c in ("plant_parameters", "damping", "design", "kp", "ki", "kd", "N", "itae", "peak_torque",
-                            "budget", "stability", "n_stabilising", "least_peak_torque") if c in pg.columns]
+        cols = [c for c in ("plant_parameters", "damping", "design", "family", "kp", "ki", "kd", "N", "itae",
+                            "peak_torque", "budget", "stability", "at_edge", "n_stabilising", "least_peak_torque")
+                if c in pg.columns]
         out.append(("PID gains (App. C)", "Minimum-ITAE PIDs found by the search over log(Kp, Ki, Kd, N) (config "
-                    "pid: ranges, Sobol samples, starts), per plant reading: design = budget (peak torque within the "
-                    "stated budget; the claims use it) and unconstrained; n_stabilising = stabilising PIDs found, "
+                    "pid: ranges, Sobol samples, starts) and over its limits Ki = 0 (PD), Kd = 0 (PI) and both (P), "
+                    "per plant reading: design = budget (peak torque within the stated budget; the claims use it) "
+                    "and unconstrained; family = which of them won; at_edge = gains on a finite edge of the box (a "
+                    "finding about the box, not a result); n_stabilising = stabilising controllers found, "
                     "least_peak_torque = the least peak torque among them (the paper gives no gains).", pg[cols]))
     return out

@@ -18,6 +18,14 @@ from ..settings import settings
 
 DELTA_BLK = {"full": [[2, 2]], "diagonal": [[1, 1], [1, 1]]}
 
+#: Relative accuracy of an AB13DD norm as this stage uses it (its tolerance is 1e-10 on the gain, but next to
+#: nearly undamped poles its gain was measured up to 2e-5 off: replication.robust.hinf._closed_loop_norm).
+NORM_ACCURACY = 2e-5
+#: Relative accuracy of a refined mu peak (replication.robust.peak.mu_peak: the peak frequency located to
+#: 1e-6 relative; the upper bound at it is certified by its scalings, whose iterations stop at 1e-7 to 1e-10
+#: relative in replication.robust.mu_upper: 1e-5 is a conservative statement of both).
+PEAK_ACCURACY = 1e-5
+
 
 def _bands(omega, mask):
     out, start = [], None
@@ -147,26 +155,29 @@ def compute(config, parameters, coefficients, registry=None, ours=None):
         norms = exact_norms(Gl, Kh, Wm, Wp)
         (npv, npf), (wmv, wmf), (ksv, ksf) = (norms[k] for k in ("np", "wmt", "ks"))
         rows.append(quantity_row("np_peak", npv, r, evidence=(
-            f"{norm_evidence(npv, npf, '||W_p S||_inf')}; {limit_ev}")))
-        rows.append(quantity_row("wmt_peak", wmv, r, evidence=norm_evidence(wmv, wmf, "||W_m T||_inf")))
-        rows.append(quantity_row("ks_peak", ksv, r, evidence=norm_evidence(ksv, ksf, "||K-hat S||_inf")))
+            f"{norm_evidence(npv, npf, '||W_p S||_inf')}; {limit_ev}"), accuracy=NORM_ACCURACY))
+        rows.append(quantity_row("wmt_peak", wmv, r, evidence=norm_evidence(wmv, wmf, "||W_m T||_inf"),
+                                 accuracy=NORM_ACCURACY))
+        rows.append(quantity_row("ks_peak", ksv, r, evidence=norm_evidence(ksv, ksf, "||K-hat S||_inf"),
+                                 accuracy=NORM_ACCURACY))
         cover_rows = rows if cover else []       # the curves are computed either way
         cover_rows.append(quantity_row("rs_margin", 1.0 / wmv, rc, evidence=(
-            f"1 / ||W_m T||_inf; {norm_evidence(wmv, wmf, '||W_m T||_inf')}")))
+            f"1 / ||W_m T||_inf; {norm_evidence(wmv, wmf, '||W_m T||_inf')}"), accuracy=NORM_ACCURACY))
         for ds in rd["delta_structure"]:
             pk = exact_peaks(Gl, Kh, Wm, Wp, Wu, omega, DELTA_BLK[ds], list(rd["n12"]), norms=norms)
             rs = pk["rs"]
             cover_rows.append(quantity_row("rs_peak", rs.upper, {**rc, "delta_structure": ds}, evidence=(
-                rs.describe(f"mu of N_11 = W_m T_1 ({ds} Delta): upper bound"))))
+                rs.describe(f"mu of N_11 = W_m T_1 ({ds} Delta): upper bound")), accuracy=PEAK_ACCURACY))
             for n12 in rd["n12"]:
                 rp = pk["rp"][n12]
                 rr = {**rc, "delta_structure": ds, "n12": n12}
                 cover_rows.append(quantity_row("rp_peak", rp.upper, rr, evidence=(
-                    rp.describe(f"mu of N ({ds} Delta, N_12 {n12}): upper bound"))))
+                    rp.describe(f"mu of N ({ds} Delta, N_12 {n12}): upper bound")), accuracy=PEAK_ACCURACY))
                 ok = bool(npv < 1 and rs.upper < 1 and rp.upper < 1)
                 cover_rows.append(quantity_row("all_achieved", ok, rr, evidence=(
                     f"NP {npv:.3g}, RS {rs.upper:.3g}, RP {rp.upper:.3g} (all must be < 1; exact peaks); "
-                    f"{limit_ev}")))
+                    f"{limit_ev}"), margin=min(abs(v - 1) / v for v in (npv, rs.upper, rp.upper)),
+                    accuracy=max(NORM_ACCURACY, PEAK_ACCURACY)))
                 if is_base and ds == rd["delta_structure"][0] and n12 == rd["n12"][0]:
                     N = n_matrix(d, n12)
                     rsg = mussv(N[:2, :2], DELTA_BLK[ds], lower=True)

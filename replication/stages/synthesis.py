@@ -122,7 +122,8 @@ def compute(config, parameters, registry=None):
                     Kr2 = red.sys
                     bound2 = red.error_bound
             acc = errs[2] <= sy["accuracy_tol"]
-            rows.append(quantity_row("reduction_accurate", UNDEFINED if undecided else bool(acc), r, evidence=(
+            rows.append(quantity_row("reduction_accurate", UNDEFINED if undecided else bool(acc), r,
+                                     margin=abs(errs[2] / sy["accuracy_tol"] - 1), accuracy=res.tol_perf, evidence=(
                 ("not determined: the full-order controller to be reduced is not determined (the DK-iteration did "
                  f"not converge: {dk_summary(res)}); for that iterate: " if undecided else "") +
                 f"||K - K_2||_inf / ||K||_inf = {errs[2]:.3g} (accurate if <= {sy['accuracy_tol']:g}), "
