@@ -27,7 +27,7 @@ from ..analysis.frequency import weight_limit
 from ..analysis.loops import closed_loop_poles
 from ..analysis.redesign import (MU_METHOD, closed_loop_mu, design_problem, loop_controller, neglected_mode_cover,
                                  np_design)
-from ..analysis.timeresp import responses_many, step_metrics, time_grid
+from ..analysis.timeresp import exact_final_angle, responses_many, step_metrics, time_grid
 from ..analysis.uncertain_loops import closed_loop
 from ..claims.registry import entry
 from ..model.arm import CORNER_NAMES
@@ -183,8 +183,11 @@ def _step(pr, G, K_loop):
 def _steps(pr, Gs, K_loop):
     """:func:`_step` of each plant of ``Gs`` (simulated side by side: :func:`responses_many`)."""
     out = []
-    for (stable, theta, tip, tau), (_, _, _, fine) in responses_many(Gs, K_loop, pr.theta_d, [pr.t, pr.t_fine]):
-        m = step_metrics(pr.t, theta, pr.theta_d, stable)
+    for G, ((stable, theta, tip, tau), (_, _, _, fine)) in zip(Gs, responses_many(Gs, K_loop, pr.theta_d,
+                                                                               [pr.t, pr.t_fine])):
+        # the steady-state error from the exact final value of a stable loop, not the horizon's end
+        m = step_metrics(pr.t, theta, pr.theta_d, stable,
+                         final_value=exact_final_angle(G, K_loop, pr.theta_d, stable)[0])
         peak = float(max(np.max(np.abs(tau)), np.max(np.abs(fine))))
         out.append((stable, theta, tip, tau, m, peak))
     return out
