@@ -4,8 +4,16 @@ import sys
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, settings
 
 from replication.claims.registry import load_registry
+
+# Hypothesis draws the same examples on every run and machine (derandomize: seeded from each test
+# function; no example database replaying what an earlier run on this machine found), and nothing in
+# it depends on how fast the machine is (no deadline, no too-slow health check).
+settings.register_profile("replication", derandomize=True, database=None, deadline=None,
+                          suppress_health_check=[HealthCheck.too_slow])
+settings.load_profile("replication")
 
 #: Beam data of Sec. 4 as printed (SI units).
 PAPER = dict(E=210e9, I=39.1e-12, rho=0.585, length=1.0, J_tot=0.39, m_p=0.25)

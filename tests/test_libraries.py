@@ -3,6 +3,7 @@
 import control
 import numpy as np
 import pytest
+import scipy.linalg as la
 
 from replication.analysis.controllers import eq44
 from replication.analysis.interconnection import diagonal_weight, generalized_plant
@@ -12,6 +13,8 @@ from replication.model.plant import PlantParameters, plant_ss
 from replication.model.weights import multiplicative_weight, performance_weight_coefficients
 from replication.robust import reduce
 from replication.robust.lti import freqresp, lft_lower, ssdata
+
+from .independent_norm import swept_peak
 
 G = plant_ss(PlantParameters([1.15, 2.68], [0.83, -0.45], [10.2, 104.1], zeta=0.02))
 WM = multiplicative_weight(**entry("eq38.W_m").parameters)
@@ -68,16 +71,70 @@ def test_root_locus_poles_are_the_roots_of_den_plus_k_num_in_branches():
     assert np.all(step <= 0.1 * np.maximum(1.0, np.abs(rl.poles[1:])))
 
 
+def _psd_power(M, power):
+    e, V = np.linalg.eigh((M + M.T) / 2)
+    return (V * np.clip(e, 0, None) ** power) @ V.T if power > 0 else (V * e ** power) @ V.T
+
+
+def _hsv_interval(sys):
+    """Hankel singular values from the Gramians solved by scipy (Bartels-Stewart, not SLICOT), and a
+    relative error bound for each, from the computation's residuals.
+
+    A computed Gramian W is exact for the right-hand side moved by its residual R = A W + W A' + B B'
+    (evaluated in long double, with that rounding added), and -||R|| I <= R <= ||R|| I, the Lyapunov
+    operator's inverse being monotone: W_true lies between W -+ ||R|| X1, X1 solving A X1 + X1 A' + I = 0,
+    hence between (1 -+ eta) W, eta = ||R|| lambda_max(W^-1/2 X1 W^-1/2). The squared HSVs, the
+    eigenvalues of Wo^1/2 Wc Wo^1/2, scale by at most (1 +- eta_c)(1 +- eta_o); they are computed as the
+    singular values of Wo^1/2 Wc^1/2 (an absolute error of a few EPS sigma_1 each).
+    Returns (hsv, rel): every true HSV within hsv (1 +- rel).
+    """
+    A, B, C, _ = (np.asarray(M, dtype=float) for M in ssdata(sys))
+    n = A.shape[0]
+    eps, eps_l = np.finfo(float).eps, np.finfo(np.longdouble).eps
+    eta, halves = [], []
+    for M, Q in ((A, B @ B.T), (A.T, C.T @ C)):
+        X = la.solve_continuous_lyapunov(M, -Q)
+        X = (X + X.T) / 2
+        Ml, Xl = M.astype(np.longdouble), X.astype(np.longdouble)
+        R = np.asarray(Ml @ Xl + Xl @ Ml.T + Q.astype(np.longdouble), dtype=float)
+        r = np.linalg.norm(R, 2) + 4 * n * eps_l * (2 * np.linalg.norm(M, 2) * np.linalg.norm(X, 2)
+                                                    + np.linalg.norm(Q, 2))
+        X1 = la.solve_continuous_lyapunov(M, -np.eye(n))
+        Xi = _psd_power(X, -0.5)
+        eta.append(2 * r * np.linalg.eigvalsh(Xi @ X1 @ Xi).max())         # twice: X1, X^-1/2 computed too
+        halves.append(_psd_power(X, 0.5))
+    hsv = np.linalg.svd(halves[1] @ halves[0], compute_uv=False)
+    rel = (1 + eta[0]) * (1 + eta[1]) - 1 + 10 * n * eps * hsv[0] / hsv
+    return hsv, rel
+
+
 @pytest.mark.parametrize("order", [2, 3, 5])
-def test_reduce_equals_control_balred_and_hsvd_for_a_stable_system(order):
-    """SLICOT AB09AD behind both: the same reduced system as control.balred, and Hankel singular
-    values equal to control.hsvd's (Gramian eigenvalues, an independent computation)."""
+def test_reduce_is_balanced_truncation_by_its_defining_properties(order):
+    """reduce (SLICOT AB09AD) against balanced truncation's theory, computed without SLICOT (control.balred
+    and control.hsvd call AB09AD and SB03MD, so agreeing with them would be the same routines twice):
+    Hankel singular values from scipy's Gramians with a certified error; the truncated system's own HSVs
+    are the first ``order`` of them (it is balanced); and on the frequency response the error is at most
+    2 sum(tail) (Enns, Glover), at least sigma_{order+1} (the Hankel norm bound for any order-``order``
+    system), and exactly 2 sigma_n when one state is removed."""
     sys = control.ss(K44.A - 0.2 * np.eye(K44.nstates), K44.B, K44.C, K44.D)     # shifted: stable
     r = reduce(sys, order)
-    ref = control.balred(sys, order)
-    np.testing.assert_allclose(freqresp(r.sys, W), freqresp(ref, W), rtol=1e-9)
-    np.testing.assert_allclose(r.hsv, control.hsvd(sys), rtol=1e-6)
-    assert r.error_bound == pytest.approx(2 * np.sum(control.hsvd(sys)[order:]), rel=1e-6)
+    hsv, rel = _hsv_interval(sys)
+    assert np.all(rel < 1e-3)                                   # the bounds say something
+    # AB09AD's HSVs within our certified error and as much again (its own error, of a square-root
+    # method on the same Lyapunov equations, being of the same order as ours)
+    np.testing.assert_array_less(np.abs(r.hsv / hsv - 1), 2 * rel)
+    hsv_r, rel_r = _hsv_interval(r.sys)
+    np.testing.assert_array_less(np.abs(hsv_r / hsv[:order] - 1), rel[:order] + rel_r)
+    tail = 2 * np.sum(hsv[order:])
+    tail_rel = np.max(rel[order:])
+    assert abs(r.error_bound / tail - 1) <= 2 * tail_rel
+    # the error's peak: a swept value of sigma-bar(G - G_r) is at most the supremum, so at most the bound
+    err = swept_peak(sys - r.sys)[0]
+    assert err <= tail * (1 + tail_rel)
+    assert err >= hsv[order] * (1 - rel[order])
+    if sys.nstates - order == 1:
+        # the bound 2 sigma_n is attained; the sweep refines the peak to 1e-9
+        assert err >= tail * (1 - tail_rel - 1e-9)
 
 
 @pytest.mark.parametrize("n12", ["eq28", "standard"])

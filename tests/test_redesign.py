@@ -5,6 +5,7 @@ property of the saved controller re-checked from results/redesign/controller.jso
 simulation, substitution into the rebuilt arm)."""
 
 import json
+import re
 
 import control
 import numpy as np
@@ -16,6 +17,8 @@ from replication.model.arm import assumed_modes_arm, hub_inertia_from_ratio
 from replication.model.uncertain_arm import arm_at, arm_outputs
 from replication.model.weights import performance_weight
 from replication.robust.lti import freqresp, lft_upper
+
+from .independent_norm import eigenvalues_with_bounds
 
 DATA = dict(E=210e9, I=39.1e-12, rho=0.585, length=1.0, J_h=hub_inertia_from_ratio(0.585, 1.0), m_p=0.25)
 W = np.array([0.03, 0.7, 3.0, 9.0, 14.1, 40.0, 66.3, 150.0, 900.0])
@@ -126,6 +129,32 @@ def _plant(rec, deltas=None, n_modes=3):
     return control.ss(A, B, C, np.zeros((2, 1)), inputs=["tau"], outputs=["th", "yt"], name="arm")
 
 
+def _assert_printed_max_re(summary, design, poles):
+    """The summary's nominal_stability evidence "max Re p = X 1/s" (printed %.4g) is max Re of ``poles``,
+    the loop rebuilt here from the record and the arm's parameters, to the half unit of X's last digit."""
+    ev = summary[(summary["design"] == design) & (summary["quantity"] == "nominal_stability")]["evidence"].item()
+    m = re.search(r"max Re p = (\S+) 1/s", ev)
+    assert m, ev
+    printed, got = float(m.group(1)), float(np.max(poles.real))
+    half_unit = 0.5 * 10.0 ** (np.floor(np.log10(abs(printed))) - 3)
+    assert abs(got - printed) <= half_unit * (1 + 1e-9), (design, got, ev)
+
+
+def _is_minimal(A, B, C):
+    """PBH: at each eigenvalue l of A, [A - l I, B] has full row rank and [A - l I; C] full column rank,
+    by a margin over what rounding can hide: the smallest singular value must exceed the computed
+    eigenvalue's LAPACK error bound (sigma_min moves by at most |l - l_computed|) plus a few EPS of the
+    matrix (the SVD's own error)."""
+    n = A.shape[0]
+    eps = np.finfo(float).eps
+    lam, bound = eigenvalues_with_bounds(A)
+    for l, b in zip(lam, bound):
+        for M in (np.hstack([A - l * np.eye(n), B]), np.vstack([A - l * np.eye(n), C])):
+            if np.linalg.svd(M, compute_uv=False)[-1] <= b + 10 * n * eps * np.linalg.norm(M, 2):
+                return False
+    return True
+
+
 def _closed(rec, design, G):
     """theta_d -> (theta, y_tip, tau) by control.interconnect, the controller from the record."""
     c = rec["controllers"][design]
@@ -142,9 +171,16 @@ def test_saved_controller_is_what_the_summary_reports(fast_run):
     assert [i["name"] for i in rec["controllers"]["dk_box"]["inputs"]] == ["e", "y_tip"]
     for design in rec["controllers"]:
         cl = _closed(rec, design, _plant(rec))
-        stable = np.max(np.linalg.eigvals(cl.A).real) < 0
+        poles = np.linalg.eigvals(cl.A)
+        stable = np.max(poles.real) < 0
         assert stable == (_value(summary, design, "nominal_stability") == "stable")
-        assert len(rec["controllers"][design]["A"]) == _value(summary, design, "order")
+        _assert_printed_max_re(summary, design, poles)
+        # the summary's order is the controller's McMillan degree: the record's realization is minimal
+        # (comparing the record's size with the summary alone would be one number written twice)
+        c = rec["controllers"][design]
+        A, B, C = (np.atleast_2d(np.array(c[k], dtype=float)) for k in "ABC")
+        assert _is_minimal(A, B, C), design
+        assert A.shape[0] == _value(summary, design, "order")
         if not stable:
             continue
         theta_d = np.deg2rad(35.0)
@@ -174,7 +210,8 @@ def test_certified_margin_holds_by_substitution_and_mu_orders_hold(fast_run):
         # mu of the whole structure bounds mu of each sub-structure (NP: the performance block alone)
         rp, npk = _value(summary, design, "rp_mu"), _value(summary, design, "np_mu")
         assert rp >= npk * (1 - 1e-6)
-        assert rec["controllers"][design]["designed_for"]["rp_mu"] == pytest.approx(rp, rel=1e-6)
+        # (the record's designed_for.rp_mu is not compared with the summary's rp_mu: both are the same
+        # number written by the same code; nothing independent of the stage recomputes a mu peak here)
 
 
 @pytest.mark.slow
@@ -189,8 +226,10 @@ def test_published_controllers_on_the_consistent_arm(fast_run):
         parts = [_plant(rec), Kl, control.summing_junction(inputs=["r", "-th"], output="e1", name="a"),
                  control.ss([], [], [], [[-1.0]], inputs=["yt"], outputs=["e2"], name="b")]
         cl = control.interconnect(parts, inplist=["r"], outlist=["th"])
-        stable = np.max(np.linalg.eigvals(cl.A).real) < 0
+        poles = np.linalg.eigvals(cl.A)
+        stable = np.max(poles.real) < 0
         assert stable == (_value(summary, name, "nominal_stability") == "stable"), name
+        _assert_printed_max_re(summary, name, poles)
 
 
 def test_bad_redesign_input_names_the_key(arm):

@@ -23,6 +23,18 @@ def ss_from(d, D=None):
     return control.ss(A, B, C, Dm if D is None else D)
 
 
+def seeded_rss(seed, *args, **kwargs):
+    """``control.rss(*args, **kwargs)`` drawn from numpy's global RandomState (the only one control.rss
+    uses) seeded with ``seed``, and that state restored afterwards: the system does not depend on which
+    tests ran before, and the draw does not change what later tests draw."""
+    state = np.random.get_state()
+    try:
+        np.random.seed(seed)
+        return control.rss(*args, **kwargs)
+    finally:
+        np.random.set_state(state)
+
+
 def rp_plant():
     """SISO robust-performance problem: multiplicative input uncertainty W_I,
     performance W_P on the output, control weight W_U.

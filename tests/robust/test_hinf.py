@@ -4,10 +4,11 @@ import control
 import numpy as np
 import pytest
 import slycot
-from scipy.optimize import minimize_scalar
+from scipy.optimize import brentq, minimize_scalar
 
 from replication.robust import (HinfError, freqresp, hinfnorm, hinfsyn, lft_lower, lft_upper)
 
+from ..independent_norm import eigenvalues_with_bounds, hamiltonian
 from .conftest import case, rp_plant, ss_from
 
 
@@ -41,7 +42,97 @@ def _independent_norm(sys):
     k = max(p, m)
     B, C = np.hstack([B, np.zeros((B.shape[0], k - m))]), np.vstack([C, np.zeros((k - p, C.shape[1]))])
     D = np.pad(D, ((0, k - p), (0, k - m)))
-    return control.norm(control.ss(A, B, C, D), p="inf", tol=1e-10, method="scipy")
+    return control.norm(control.ss(A, B, C, D), p="inf", tol=_PC_TOL, method="scipy")
+
+
+# python-control 0.10.2's method="scipy" (control/sysnorm.py, read in the venv): gaml = sigma-bar(D),
+# gamu = max(1, 2 sigma-bar(D)) doubled while H(gamu) "has" an imaginary-axis eigenvalue; then
+# gam = (gaml + gamu) / 2 replaces gaml if any(np.isclose(la.eigvals(H(gam)).real, 0.0)), else gamu,
+# until (gamu - gaml) / gamu <= tol; it returns the last gam. np.isclose(x, 0) is |x| <= 1e-8, an
+# ABSOLUTE threshold, applied to eigenvalues from LAPACK dgeev, which ignores the Hamiltonian structure.
+_PC_ATOL = 1e-8
+_PC_TOL = 1e-10
+
+
+def _pycontrol_bisection_bracket(sys, peak):
+    """(lo, hi, e_lo, e_hi): where python-control's Hamiltonian bisection of ``sys`` must land, from
+    LAPACK's error bound on every eigenvalue it decides by (``eigenvalues_with_bounds``), not from any
+    machine's result. ``peak`` is the swept peak (a value of sigma-bar, so at most the norm N).
+
+    Its answer can only be off through a wrong decision, of two kinds:
+
+    * LOW: at a level gamma < N there is an eigenvalue exactly on the axis at every crossing
+      frequency w_c (sigma-bar(j w_c) = gamma). It is read as "no crossing" (gamu = gamma < N) only if
+      each is computed more than 1e-8 off the axis, impossible when LAPACK's bound for one of them is
+      <= 1e-8. That bound grows as the crossing flattens (the pair near the peak coalesces), so near
+      the peak python-control cannot see crossings: on a flat (H-infinity optimal) loop with a large
+      Hamiltonian (4e9 for the RP loop: EPS ||H|| ~ 1e-6, a hundred times 1e-8) it stops low by how
+      far sigma-bar falls over the band where its test is blind. That is e_lo.
+    * HIGH: at a level gamma > N no eigenvalue is on the axis; one is read as on it only if computed
+      within 1e-8, impossible when every eigenvalue is more than 1e-8 + 2 bounds off the axis (ours
+      and python-control's computed values are each within a bound of the true one). Above N the pair
+      at the peak leaves the axis like sqrt(gamma - N), so e_hi is tiny.
+
+    Levels it can try before a first wrong decision: the doubling levels g0 2^k, g0 = max(1,
+    2 sigma-bar(D)), and bisection midpoints of a bracket that still holds N, so in
+    [(sigma-bar(D) + N) / 2, max(g0, 2 N)]. They are checked at quarter-decade distances from
+    ``peak`` (and at the doubling levels and the range's ends); the bounds vary smoothly between. With
+    every decision right from e on, the exit test (gamu - gaml) / gamu <= tol gives
+    peak (1 - e_lo) (1 - tol) <= answer <= peak (1 + e_hi) / (1 - tol).
+    """
+    w = np.concatenate([[0.0], np.logspace(-4, 7, 4000)])
+    s = _sigma_max(sys, w)
+    dn = float(np.linalg.norm(np.asarray(sys.D, dtype=float), 2))
+    g0 = max(1.0, 2.0 * dn)
+    doubling = g0 * 2.0 ** np.arange(60)
+
+    def seen(gamma):
+        """A crossing at gamma whose eigenvalue python-control must read as imaginary."""
+        lam, bound = eigenvalues_with_bounds(hamiltonian(sys, gamma))
+        for k in np.flatnonzero((s[:-1] - gamma) * (s[1:] - gamma) < 0):
+            wc = brentq(lambda x: _sigma_max(sys, x)[0] - gamma, w[k], w[k + 1], xtol=1e-14, rtol=1e-14)
+            i = int(np.argmin(np.abs(lam - 1j * wc)))
+            # the computed eigenvalue at j w_c (w_c from brentq on the numpy sweep, to ~1e-10 |w_c|)
+            if abs(lam[i] - 1j * wc) <= bound[i] + 1e-10 * wc and bound[i] <= _PC_ATOL:
+                return True
+        return False
+
+    def clear(gamma):
+        """No eigenvalue python-control can read as imaginary at gamma."""
+        lam, bound = eigenvalues_with_bounds(hamiltonian(sys, gamma))
+        return bool(np.all(np.abs(lam.real) > _PC_ATOL + 2 * bound))
+
+    def first_right(levels, must, right):
+        """Smallest e of the descending quarter-decade ``levels`` from which every decision is right."""
+        if not all(right(g) for g in must):
+            return np.inf
+        e_ok = np.inf
+        for e in levels:
+            if not right(e[1]):
+                break
+            e_ok = e[0]
+        return e_ok
+
+    e_max = (1 - dn / peak) / 2
+    quarter = lambda top, bottom: 10.0 ** (np.arange(np.floor(4 * np.log10(top)), 4 * bottom - 1, -1) / 4)
+    below = [(e, peak * (1 - e)) for e in quarter(e_max, -6)]
+    e_lo = first_right(below, [g for g in doubling if g < peak] + [peak * (1 - e_max)], seen)
+    e_top = max(g0 / peak, 2.0) - 1
+    above = [(e, peak * (1 + e)) for e in quarter(e_top, -12)]
+    e_hi = first_right(above, [g for g in doubling if peak < g <= peak * (1 + e_top)] + [peak * (1 + e_top)],
+                       clear)
+    if not np.isfinite(e_lo):
+        e_lo = 1.0
+    return peak * (1 - e_lo) * (1 - _PC_TOL), peak * (1 + e_hi) / (1 - _PC_TOL), e_lo, e_hi
+
+
+def _assert_pycontrol_bisection_agrees(CL, norm):
+    """python-control's bisection lands inside the bracket its decisions allow (one-sided, both ends),
+    and the bracket is narrow enough to test it: within 5 % below, 1e-5 above the swept peak."""
+    lo, hi, e_lo, e_hi = _pycontrol_bisection_bracket(CL, norm)
+    assert e_lo <= 0.05 and e_hi <= 1e-5, (e_lo, e_hi)
+    got = _independent_norm(CL)
+    assert lo <= got <= hi, (got, norm, e_lo, e_hi)
 
 
 def _closed_loop(P, K, nmeas, ncon):
@@ -76,7 +167,7 @@ def test_sb10fd_example_fixed_gamma_closed_loop_poles():
     # bisection and a refined frequency sweep, both on the closed loop python-control builds from P and K.
     norm = _swept_peak(CL)
     assert round(norm, 2) == 13.32
-    assert _independent_norm(CL) == pytest.approx(norm, rel=1e-4)
+    _assert_pycontrol_bisection_agrees(CL, norm)
     assert r.gamma == pytest.approx(norm, rel=1e-8) and norm <= 15
 
 
@@ -103,12 +194,13 @@ def test_sb10fd_example_optimal_gamma():
     assert np.max(np.linalg.eigvals(CL.A).real) < 0
     norm = _swept_peak(CL)
     assert r.gamma == pytest.approx(norm, rel=1e-8)
-    # This near-optimal loop peaks at omega = 0 and has a pole near -6.7e3: python-control's Hamiltonian
-    # bisection (its np.isclose(Re, 0) test on the eigenvalue pair near 0) stops about 5e-4 low, below
-    # sigma-bar(CL(0)) itself (a direct solve), so it is checked only to 1e-3 here, and the sweep
-    # against that DC gain.
+    # This near-optimal loop is flat from omega = 0 to some 50 rad/s and has a pole near -6.7e3:
+    # python-control's bisection cannot see the crossings in that flat band (its absolute 1e-8 test
+    # against dgeev's eigenvalue errors) and stops low, below sigma-bar(CL(0)) itself (a direct
+    # solve); it is checked against the one-sided bracket its decisions allow, and the sweep against
+    # that DC gain.
     assert norm >= _sigma_max(CL, 0.0)[0] * (1 - 1e-12)
-    assert _independent_norm(CL) == pytest.approx(norm, rel=1e-3)
+    _assert_pycontrol_bisection_agrees(CL, norm)
     assert 10.175 <= norm <= 1.002 * 10.185
 
 
@@ -129,7 +221,9 @@ def test_closed_loop_norm_equals_gamma_on_rp_problem():
     assert np.max(np.linalg.eigvals(CL.A).real) < 0
     norm = _swept_peak(CL)
     assert r.gamma == pytest.approx(norm, rel=1e-8)
-    assert _independent_norm(CL) == pytest.approx(norm, rel=1e-4)
+    # python-control's bisection errs only low here (about 1e-4 on the kernels tried: issue 22), by
+    # its blind band on this flat optimal loop; the bracket it must land in is computed, not measured
+    _assert_pycontrol_bisection_agrees(CL, norm)
     assert r.gamma <= r.gamma_design <= 1.002 * r.gamma_lower
 
 

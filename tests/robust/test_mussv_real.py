@@ -17,13 +17,14 @@ resolution), so ``upper >= brute`` is a check of the upper bound's validity; ``l
 checks the lower bound against an exhaustive search.
 """
 
-import control
 import numpy as np
 import pytest
 import slycot
 from scipy.optimize import minimize, minimize_scalar
 
 from replication.robust import freqresp, mussv
+
+from .conftest import seeded_rss
 
 RTOL = 1e-6
 
@@ -270,8 +271,7 @@ def test_issue_11_closed_loops_do_not_break_the_bracket():
 def test_rss_sweep_repeated_real(seed):
     """A small stable 2 x 2 system swept over frequency (omega = 0 included, where M is real):
     mussv never raises, lower <= upper everywhere, and both match the closed form."""
-    np.random.seed(seed)
-    sys = control.rss(4, 2, 2)
+    sys = seeded_rss(seed, 4, 2, 2)
     w = np.r_[0.0, np.logspace(-2, 2, 40)]
     Ms = freqresp(sys, w)
     r = mussv(Ms, [[-2, 0]])
@@ -367,8 +367,7 @@ def test_mixed_sweep_against_brute_force():
     where a plain grid over delta finds 0.0153). The bracket must hold everywhere; the upper
     bound's excess over the brute force is a measured regression threshold (at most 0.23 % here;
     the D/G infimum needs |G| -> inf at these points, and G is bounded for a verifiable certificate)."""
-    np.random.seed(3)
-    sys = control.rss(6, 3, 3)
+    sys = seeded_rss(3, 6, 3, 3)
     w = np.r_[0, np.logspace(-2, 2, 100)]
     w = np.unique(np.r_[w[::4], w[97:100]])
     Ms = freqresp(sys, w)

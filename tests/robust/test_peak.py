@@ -1,4 +1,4 @@
-"""mu_peak: suprema over omega in [0, inf), against closed forms and SLICOT AB13DD."""
+"""mu_peak: suprema over omega in [0, inf), against closed forms and dense sweeps by numpy alone."""
 
 import control
 import numpy as np
@@ -6,6 +6,9 @@ import pytest
 
 from replication.robust import freqresp, hinfnorm
 from replication.robust.peak import mu_peak
+
+from ..independent_norm import sigma_max, swept_peak
+from .conftest import seeded_rss
 
 
 def second_order(zeta, w0):
@@ -18,15 +21,28 @@ def resonance_peak(zeta, w0):
 
 
 @pytest.mark.parametrize("seed", range(6))
-def test_single_full_block_equals_ab13dd(seed):
+def test_single_full_block_is_the_supremum_of_sigma_bar(seed):
+    """One full block: mu = sigma-bar, so the peak is ||sys||_inf. Not against AB13DD (mu_peak takes
+    AB13DD's peak frequency as a candidate): against sigma-bar by numpy's SVD alone."""
     rng = np.random.default_rng(seed)
-    sys = control.rss(int(rng.integers(2, 8)), 2, 3, strictly_proper=bool(seed % 2))
+    sys = seeded_rss(seed, int(rng.integers(2, 8)), 2, 3, strictly_proper=bool(seed % 2))
     sys = control.ss(sys.A - (max(0, np.linalg.eigvals(sys.A).real.max()) + 0.05) * np.eye(sys.nstates),
                      sys.B, sys.C, sys.D)
     got = mu_peak(sys, [[3, 2]])                 # Delta 3 x 2 full: M is 2 x 3
-    want, f = hinfnorm(sys)
-    assert got.upper == pytest.approx(want, rel=1e-6)
-    assert got.lower == pytest.approx(want, rel=1e-6)
+    # the bounds are sigma-bar at the reported frequency (a value of the function: at most its supremum)
+    at = (np.linalg.svd(np.asarray(sys.D, dtype=float), compute_uv=False)[0] if np.isinf(got.frequency)
+          else sigma_max(sys, got.frequency)[0])
+    assert got.upper == pytest.approx(at, rel=1e-12)
+    # the lower bound is |lambda| of an explicit perturbation (never above mu = sigma-bar); its power
+    # iteration stops at a relative step of 1e-10, within 1e-10 r / (1 - r) of sigma-bar, r =
+    # (sigma_2 / sigma_1)^2: 1e-6 holds unless the two largest singular values are within 5e-5
+    assert at * (1 - 1e-6) <= got.lower <= at * (1 + 1e-12)
+    # ... and at least the best value of a dense refined sweep (itself at most the supremum), less what
+    # mu_peak's stated precision allows: the peak frequency to rtol = 1e-6, which costs a resonance of
+    # the pole p a relative 0.5 (rtol |p| / |Re p|)^2 of its height (|1 / (jw - p)| near w = Im p)
+    p = np.linalg.eigvals(sys.A)
+    tol = 10 * 0.5 * (1e-6 * np.max(np.abs(p) / np.abs(p.real))) ** 2 + 1e-12
+    assert got.upper >= swept_peak(sys)[0] * (1 - tol)
 
 
 def test_a_lightly_damped_peak_that_a_1000_point_grid_misses():
