@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Cross-kernel check: the full replication under the BLAS kernel this machine picks by default and under
+# each OpenBLAS kernel named on the command line (default: PRESCOTT, which every x86-64 CPU runs), each run
+# from scratch, compared with `replicate diff` (strict rule: no status or verdict change, no value moved
+# beyond its printed digits). Exit 1 on any change, 2 on bad input; the runs are kept in
+# artifacts/kernels/<kernel>/ (results, the diff) for inspection.
+#
+#   bash tools/kernel-check.sh                  # default kernel against PRESCOTT
+#   bash tools/kernel-check.sh Haswell SkylakeX # default against each of these
+#   CONFIGFILE=config/fast.yaml bash tools/kernel-check.sh
+#
+# OpenBLAS reads OPENBLAS_CORETYPE when it loads; `python -m threadpoolctl -i numpy` shows which kernel runs.
+# Users of MKL or Accelerate can run the same comparison between any two environments with
+# `replicate diff RESULTS_A RESULTS_B`.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+kernels=("$@")
+[ ${#kernels[@]} -eq 0 ] && kernels=(PRESCOTT)
+config=()
+[ -n "${CONFIGFILE:-}" ] && config=(--configfile "$CONFIGFILE")
+out=artifacts/kernels
+rm -rf "$out"
+mkdir -p "$out"
+
+run() {   # run NAME [ENV...]: a full replication from scratch, its results copied to $out/NAME
+  local name=$1
+  shift
+  echo "kernel-check: full replication under ${name}" >&2
+  env "$@" replicate "${config[@]}" -- --forceall > "$out/$name.log" 2>&1 || {
+    echo "kernel-check: the run under ${name} failed; its log: $out/$name.log" >&2
+    tail -20 "$out/$name.log" >&2
+    exit 1
+  }
+  env "$@" python -m threadpoolctl -i numpy > "$out/$name.threadpoolctl.json" 2>/dev/null || true
+  rm -rf "${out:?}/$name"
+  cp -r results "$out/$name"
+}
+
+run default
+status=0
+for k in "${kernels[@]}"; do
+  run "$k" OPENBLAS_CORETYPE="$k"
+  if replicate diff "$out/default" "$out/$k" > "$out/diff-default-$k.txt" 2>&1; then
+    echo "kernel-check: default and ${k}: $(tail -2 "$out/diff-default-$k.txt" | tr '\n' ' ')" >&2
+  else
+    rc=$?
+    echo "kernel-check: default and ${k} differ (exit ${rc}):" >&2
+    grep -E "\->|moved|changed" "$out/diff-default-$k.txt" | tail -40 >&2 || true
+    status=1
+  fi
+done
+# ./results and report/ are now those of the last kernel's run
+exit $status
