@@ -22,6 +22,7 @@ mu_grid:
 synthesis:
   max_iter: 2
   n_points: 120
+  probe: 0.0            # two iterations never converge (patience 2): the probe could not decide anything
 realbox:
   n_points: 30
   n_starts: 1

@@ -198,6 +198,15 @@ properties:
     default: {}
     properties:
       max_iter: {type: integer, minimum: 1, maximum: 30, description: DK iterations at most., default: 6}
+      probe:
+        type: number
+        minimum: 0
+        maximum: 0.001
+        description: >-
+          Relative size of the perturbation of the generalised plant's A matrix (entry (i, j) times 1 + probe (-1)^(i+j))
+          with which the DK-iteration is run a second time; its result (converged, kept iterate, order, peak mu within
+          TolPerf) counts as determined only when both runs agree (0: no probe).
+        default: 1.0e-10
       n_points: {type: integer, minimum: 50, maximum: 5000, description: Log-spaced frequencies of the DK grid (plus points at the resonances)., default: 300}
       accuracy_tol:
         type: number

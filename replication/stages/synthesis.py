@@ -46,6 +46,48 @@ def fitted_weight(G, box, sy, order=2):
     return r
 
 
+def perturbed(P, size):
+    """P with each entry a_ij of its A matrix times 1 + size (-1)^(i + j): a deterministic perturbation of the data
+    far above rounding (size 1e-10 against 1e-16) and far below anything physical, to test whether a result is
+    determined by the data (:func:`dk_undetermined`)."""
+    A = np.asarray(P.A, dtype=float)
+    sign = (-1.0) ** np.add.outer(np.arange(A.shape[0]), np.arange(A.shape[1]))
+    return control.ss(A * (1 + size * sign), P.B, P.C, P.D)
+
+
+def dk_undetermined(res, probe, size):
+    """Why the DK-iteration's controller is not a result ("" when it is): it did not converge, or the same
+    iteration on the plant perturbed by ``size`` (:func:`perturbed`; ``probe`` its MusynResult, or the
+    exception it raised, or None without a probe) ends differently: not converged, another kept iterate or
+    order, or a peak mu more than TolPerf away."""
+    if not res.converged:
+        return "the DK-iteration did not converge"
+    if probe is None:
+        return ""
+    if isinstance(probe, Exception):
+        return f"the DK-iteration on the plant perturbed by {size:g} relative fails ({probe})"
+    if not probe.converged:
+        return f"the DK-iteration on the plant perturbed by {size:g} relative does not converge"
+    if (probe.best_iteration, probe.K.nstates) != (res.best_iteration, res.K.nstates):
+        return (f"the DK-iteration on the plant perturbed by {size:g} relative keeps iteration "
+                f"{probe.best_iteration} (order {probe.K.nstates}) instead of {res.best_iteration} "
+                f"(order {res.K.nstates})")
+    if abs(probe.peak_mu - res.peak_mu) > res.tol_perf * res.peak_mu:
+        return (f"the DK-iteration on the plant perturbed by {size:g} relative ends at peak mu "
+                f"{probe.peak_mu:.4g} instead of {res.peak_mu:.4g}, more than TolPerf {res.tol_perf:g} apart")
+    return ""
+
+
+def probe_summary(probe, size):
+    """Evidence: how the DK-iteration on the perturbed plant ended."""
+    if isinstance(probe, Exception):
+        return f"on the plant perturbed by {size:g} relative: no controller ({probe})"
+    hist = " -> ".join(f"{m:.4g}" for m in probe.history["peak_mu"])
+    return (f"on the plant perturbed by {size:g} relative: {'converged' if probe.converged else 'not converged'}, "
+            f"kept iteration {probe.best_iteration} (order {probe.K.nstates}), peak mu {probe.peak_mu:.4g}; "
+            f"by iteration: {hist}")
+
+
 def dk_summary(res):
     """One sentence on a :class:`replication.robust.dk.MusynResult`: how the iteration ended (converged by
     ``tol_perf``, the iteration limit, a failed K-step), the kept iterate and the peak mu history."""
@@ -98,6 +140,14 @@ def compute(config, parameters, registry=None):
             print(f"musyn: {label(r)}", flush=True)
             try:
                 res = musyn(P, 2, 2, [[2, 2], [2, 2]], omega, max_iter=sy["max_iter"], verbose=True)
+                probe = None
+                if sy["probe"] > 0:
+                    print(f"musyn (probe: A perturbed by {sy['probe']:g} relative): {label(r)}", flush=True)
+                    try:
+                        probe = musyn(perturbed(P, sy["probe"]), 2, 2, [[2, 2], [2, 2]], omega,
+                                      max_iter=sy["max_iter"], verbose=True)
+                    except (HinfError, RuntimeError) as exc:
+                        probe = exc
             except (HinfError, RuntimeError) as exc:
                 ev = f"{wev}; no controller: {exc}"
                 for q in ("k_order", "synthesis_peak_mu", "reduction_accurate", "reduced_vs_eq40"):
@@ -106,11 +156,12 @@ def compute(config, parameters, registry=None):
             for _, h in res.history.iterrows():
                 hist.append({**axis_values(r), **h.to_dict()})
             K = res.K
-            ev = f"{wev}; {dk_summary(res)}"
-            undecided = not res.converged
+            why = dk_undetermined(res, probe, sy["probe"])
+            ev = f"{wev}; {dk_summary(res)}" + (f"; {probe_summary(probe, sy['probe'])}" if sy["probe"] > 0 else "")
+            undecided = bool(why)
             rows.append(quantity_row("k_order", UNDEFINED if undecided else K.nstates, r, evidence=(
-                f"not determined: the DK-iteration did not converge, so the order of its last kept iterate "
-                f"({K.nstates}) is that of an arbitrary iterate; {ev}" if undecided else ev)))
+                f"not determined: {why}, so the order of its kept iterate ({K.nstates}) is that of an arbitrary "
+                f"iterate; {ev}" if undecided else ev)))
             rows.append(quantity_row("synthesis_peak_mu", res.peak_mu, r, evidence=ev))
             errs = {}
             for order in REDUCED_ORDERS:
@@ -124,8 +175,8 @@ def compute(config, parameters, registry=None):
             acc = errs[2] <= sy["accuracy_tol"]
             rows.append(quantity_row("reduction_accurate", UNDEFINED if undecided else bool(acc), r,
                                      margin=abs(errs[2] / sy["accuracy_tol"] - 1), accuracy=res.tol_perf, evidence=(
-                ("not determined: the full-order controller to be reduced is not determined (the DK-iteration did "
-                 f"not converge: {dk_summary(res)}); for that iterate: " if undecided else "") +
+                (f"not determined: the full-order controller to be reduced is not determined ({why}: "
+                 f"{dk_summary(res)}); for that iterate: " if undecided else "") +
                 f"||K - K_2||_inf / ||K||_inf = {errs[2]:.3g} (accurate if <= {sy['accuracy_tol']:g}), "
                 f"3rd order {errs[3]:.3g}; a-priori bound 2 sum(tail HSV) = {bound2:.3g}, "
                 f"||K||_inf = {linfnorm(K)[0]:.4g}; full order {K.nstates}, "

@@ -87,3 +87,30 @@ def test_bad_tolerances_are_refused(kw, match):
                                             (1.01, "undecided"), (1.0101, "no"), (10.7, "no"), (np.inf, "no")])
 def test_rp_decision_three_ways(peak, expected):
     assert rp_decision(peak, 0.01) == expected
+
+
+def test_perturbed_plant_changes_A_alone_by_the_stated_relative_size():
+    from replication.stages.synthesis import perturbed
+    P = rp_plant()
+    Q = perturbed(P, 1e-10)
+    A, B = np.asarray(P.A), np.asarray(Q.A)
+    sign = (-1.0) ** np.add.outer(np.arange(A.shape[0]), np.arange(A.shape[1]))
+    np.testing.assert_array_equal(B, A * (1 + 1e-10 * sign))
+    for m in ("B", "C", "D"):
+        np.testing.assert_array_equal(getattr(Q, m), getattr(P, m))
+
+
+def test_dk_result_counts_only_when_the_probe_agrees():
+    from dataclasses import replace
+    from replication.stages.synthesis import dk_undetermined
+    r = musyn(rp_plant(), 1, 1, [[1, 1], [1, 2]], W, max_iter=8, verbose=False)
+    if not r.converged:
+        pytest.skip("the reference DK-iteration did not converge here")
+    assert dk_undetermined(r, None, 0.0) == ""
+    assert dk_undetermined(r, r, 1e-10) == ""
+    assert "did not converge" in dk_undetermined(replace(r, converged=False), r, 1e-10)
+    assert "does not converge" in dk_undetermined(r, replace(r, converged=False), 1e-10)
+    assert "keeps iteration" in dk_undetermined(r, replace(r, best_iteration=r.best_iteration + 1), 1e-10)
+    assert "TolPerf" in dk_undetermined(r, replace(r, peak_mu=r.peak_mu * (1 + 2 * r.tol_perf)), 1e-10)
+    assert dk_undetermined(r, replace(r, peak_mu=r.peak_mu * (1 + 0.5 * r.tol_perf)), 1e-10) == ""
+    assert "fails" in dk_undetermined(r, RuntimeError("no controller"), 1e-10)
