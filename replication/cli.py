@@ -19,7 +19,7 @@
         moved beyond its printed digits (--fail-on worse: only when a claim got
         worse), 2 on bad input.
     replicate report [--open]
-        Print (or open) the path of report/index.html.
+        Print (or open) the path of report/index.html, once it matches its manifest.
     replicate figures [--baseline DIR] [--update-baseline]
         Compare figures/ with a baseline (default tests/baseline/figures/fast, the
         figures of `replicate --configfile config/fast.yaml`): hash library, then RMS;
@@ -259,13 +259,16 @@ def figures_main(args, workdir):
 
 
 def report_main(args, workdir):
-    """``replicate report``; returns the exit status."""
+    """``replicate report``; returns the exit status. A report that does not match its manifest
+    (edited, truncated, without one) is refused with one line naming it (exit 2), never shown."""
+    from .manifests import read_verified
     ap = _Parser(prog="replicate report", description="Print or open the report's path.")
     ap.add_argument("--open", action="store_true")
     ns = ap.parse_args(args)
     report = workdir / "report" / "index.html"
     if not report.is_file():
         raise UsageError(f"replicate report: no report at {report}; run `replicate` first")
+    read_verified(report, kind="report")
     if ns.open:
         import webbrowser
         webbrowser.open(report.as_uri())

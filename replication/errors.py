@@ -13,7 +13,12 @@ class RegistryError(ValueError):
     """An entry of the published-values registry is malformed."""
 
 
-class TableError(ValueError):
+class OutputError(ValueError):
+    """A workflow output (a table, a figure, the report) is missing or damaged: its content differs
+    from its manifest, or it has none."""
+
+
+class TableError(OutputError):
     """A results table is missing, damaged (its content differs from its manifest) or malformed."""
 
 

@@ -2,8 +2,8 @@
 forwarding while it runs.
 
 Before a run: the registry is valid (:func:`check_registry`), no live or stale Snakemake
-lock holds the folder (:func:`check_lock`), and damaged workflow tables are removed so
-they are rebuilt (:func:`rebuild_damaged`). During it: :func:`run_forwarding_signals`.
+lock holds the folder (:func:`check_lock`), and damaged workflow outputs (tables, figures,
+the report) are removed so they are rebuilt (:func:`rebuild_damaged`). During it: :func:`run_forwarding_signals`.
 """
 
 import os
@@ -93,34 +93,62 @@ def check_lock(workdir):
                       "folder, clear it with `replicate -- --unlock`, then rerun")
 
 
-def workflow_tables(base):
-    """Glob patterns of the tables the workflow writes, read from the rules' ``output:`` paths
-    (``results/...csv``; a wildcard such as ``{chunk}`` becomes ``*``)."""
+def workflow_outputs(base):
+    """Glob patterns of the outputs the workflow writes with a manifest, read from the rules' paths.
+
+    Parameters
+    ----------
+    base : str or Path
+        The folder holding the workflow (``workflow/rules/*.smk``).
+
+    Returns
+    -------
+    list of str
+        Sorted patterns relative to the working directory: tables (``results/...csv``, ``.json``),
+        figures (``figures/...png``, ``.svg``) and the report (``report/...html``); a wildcard
+        such as ``{chunk}`` becomes ``*``. Logs and benchmarks (no manifest) are not among them.
+    """
     import re
     patterns = set()
     for smk in sorted((Path(base) / "workflow" / "rules").glob("*.smk")):
-        for path in re.findall(r'"(results/[^"]+\.csv)"', smk.read_text()):
+        for path in re.findall(r'"((?:results|figures|report)/[^"]+\.(?:csv|json|png|svg|html))"', smk.read_text()):
             patterns.add(re.sub(r"\{[^}]+\}", "*", path))
     return sorted(patterns)
 
 
 def rebuild_damaged(workdir, base, dry_run=False):
-    """Remove every workflow table under ``results/`` that no longer matches its manifest
-    (truncated, overwritten, its manifest lost), so the run rebuilds it and what depends on it;
-    a damaged table is never served. Files the workflow does not write are left alone."""
-    from fnmatch import fnmatch
+    """Remove every workflow output that no longer matches its manifest, so that the run rebuilds it.
 
-    from .manifests import damaged_tables, remove_table
-    patterns = workflow_tables(base)
-    for path, why in damaged_tables(Path(workdir) / "results"):
+    Tables under ``results/``, figures under ``figures/`` and the report under ``report/``
+    (:func:`workflow_outputs`) truncated, overwritten or left without their manifest are
+    removed with their manifest, each with one line on stderr naming it; Snakemake then
+    rebuilds them and what depends on them, so a damaged output is never served. Files the
+    workflow does not write are left alone.
+
+    Parameters
+    ----------
+    workdir : str or Path
+        The working directory of the run.
+    base : str or Path
+        The folder holding the workflow.
+    dry_run : bool
+        Only name the damaged outputs (``replicate -n``); nothing is removed.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The damaged outputs (removed unless ``dry_run``).
+    """
+    from .manifests import damaged_outputs, remove_output
+    damaged = damaged_outputs(workdir, workflow_outputs(base))
+    for path, why in damaged:
         rel = path.relative_to(workdir).as_posix()
-        if not any(fnmatch(rel, pat) for pat in patterns):
-            continue
         if dry_run:
             print(f"replicate: {rel}: {why}; a real run rebuilds it", file=sys.stderr)
         else:
-            remove_table(path)
+            remove_output(path)
             print(f"replicate: {rel}: {why}; removed, the run rebuilds it", file=sys.stderr)
+    return [path for path, _ in damaged]
 
 
 def _die_with_parent():

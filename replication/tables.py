@@ -6,7 +6,6 @@ number rests on (a pole, a band, a bound). Reading axes that do not affect a
 row are ``"*"``.
 """
 
-import hashlib
 import json
 import math
 from pathlib import Path
@@ -16,8 +15,7 @@ import pandas as pd
 
 from .claims.readings import ALL_AXES, ANY, _fmt
 from .errors import TableError
-from .files import atomic_write
-from .manifests import manifest_path, table_problem
+from .manifests import table_problem, write_with_manifest
 
 QUANTITY_COLUMNS = ("quantity", "index") + ALL_AXES + ("value", "text", "evidence")
 
@@ -140,30 +138,22 @@ def write_tables(tables, output):
 
 
 def write_table(df, path):
-    """Write a CSV atomically (:func:`replication.files.atomic_write`) and its manifest.
+    """Write a CSV atomically and its manifest (:func:`replication.manifests.write_with_manifest`).
 
     A crash mid-write leaves no partial table at ``path``; the manifest
-    (``.<name>.manifest.json`` beside it: rows, columns, SHA-256) is written after the
+    (``.<name>.manifest.json`` beside it: rows, columns, bytes, SHA-256) is written after the
     table, so a table damaged later, or left without its manifest, is detected on read
     (:func:`read_table`) and rebuilt by ``replicate``.
     """
-    with atomic_write(path) as tmp:
+    with write_with_manifest(path, rows=int(len(df)), columns=[str(c) for c in df.columns]) as tmp:
         with open(tmp, "w", newline="") as fh:
             df.to_csv(fh, index=False, float_format="%.12g")
-        digest = hashlib.sha256(Path(tmp).read_bytes()).hexdigest()
-    manifest = {"rows": int(len(df)), "columns": [str(c) for c in df.columns], "sha256": digest}
-    with atomic_write(manifest_path(path)) as tmp:
-        Path(tmp).write_text(json.dumps(manifest) + "\n")
 
 
 def write_json(record, path):
     """Write a JSON record atomically with a manifest, like :func:`write_table` (rows = top-level keys)."""
-    with atomic_write(path) as tmp:
+    with write_with_manifest(path, rows=len(record), columns=sorted(record)) as tmp:
         Path(tmp).write_text(json.dumps(record, indent=1, allow_nan=False) + "\n")
-        digest = hashlib.sha256(Path(tmp).read_bytes()).hexdigest()
-    manifest = {"rows": len(record), "columns": sorted(record), "sha256": digest}
-    with atomic_write(manifest_path(path)) as tmp:
-        Path(tmp).write_text(json.dumps(manifest) + "\n")
 
 
 def read_json(path, keys=()):

@@ -178,6 +178,40 @@ def test_damaged_and_deleted_tables_are_rebuilt_never_served(tmp_path, fast_run)
 
 
 @pytest.mark.slow
+def test_damaged_figures_and_report_are_rebuilt_never_served(tmp_path, fast_run):
+    """On a copy of a finished fast run: nothing to do; a figure truncated and the report edited
+    are each found by the next `replicate` (one line naming it), rebuilt, and match their manifests
+    again; the figure is byte-identical to the clean run's and the claims are unchanged."""
+    from replication.manifests import file_problem
+    ref_dir, cfg, _, _, ref = fast_run
+    assert ref.returncode == 0
+    reference = _claims(ref_dir)
+    work = tmp_path / "work"
+    _copy_run(ref_dir, work)
+    nothing = _replicate_in(work, cfg, "-n")
+    assert nothing.returncode == 0 and "Nothing to be done" in nothing.stdout + nothing.stderr, nothing.stdout[-3000:]
+
+    figure = work / "figures" / "fig10.png"
+    data = figure.read_bytes()
+    assert len(data) > 1000 and file_problem(figure) is None
+    figure.write_bytes(data[: len(data) // 2])                                          # truncated PNG
+    r = _replicate_in(work, cfg)
+    assert r.returncode == 0 and "figures/fig10.png" in r.stderr, r.stderr[-3000:]
+    assert file_problem(figure) is None and figure.read_bytes() == (ref_dir / "figures" / "fig10.png").read_bytes()
+    assert file_problem(work / "report" / "index.html") is None
+    pd.testing.assert_frame_equal(_claims(work), reference)
+
+    report = work / "report" / "index.html"
+    report.write_text(report.read_text(encoding="utf-8").replace("Replication report", "Edited", 1),
+                      encoding="utf-8")                                                 # edited report
+    r = _replicate_in(work, cfg)
+    assert r.returncode == 0 and "report/index.html" in r.stderr, r.stderr[-3000:]
+    assert file_problem(report) is None and "Edited" not in report.read_text(encoding="utf-8")
+    pd.testing.assert_frame_equal(_claims(work), reference)
+    assert not any(p.name.endswith(".tmp") for d in ("figures", "report") for p in (work / d).rglob("*"))
+
+
+@pytest.mark.slow
 def test_a_failed_stage_fails_every_run_until_it_succeeds(tmp_path, fast_run):
     """A copy of the workflow whose rootlocus script raises: the run exits 1 and so does the next
     (its outputs are gone, and every output is a target); once fixed, the claims are the clean

@@ -13,7 +13,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from ..files import atomic_write  # noqa: E402
+from ..manifests import write_with_manifest  # noqa: E402
 
 STYLE = {"font.family": "DejaVu Sans", "svg.hashsalt": "replication", "font.size": 9,
          "axes.grid": True, "grid.alpha": 0.3, "savefig.dpi": 110}
@@ -97,15 +97,34 @@ def wrap(caption, width=100):
 
 
 def save_figure(fig, stem):
-    """Save ``fig`` as ``stem.png`` and ``stem.svg`` with fixed metadata; returns both paths."""
+    """Save ``fig`` as ``stem.png`` and ``stem.svg``, each atomically with its manifest.
+
+    Every figure of the workflow is saved here. Each file is written through
+    :func:`replication.manifests.write_with_manifest` (``.<name>.manifest.json`` beside it:
+    format, bytes, SHA-256), so a figure truncated, edited or left without its manifest is
+    rebuilt by ``replicate`` (:func:`replication.runner.rebuild_damaged`) and refused by the
+    report (:func:`replication.manifests.read_verified`).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        Closed once saved.
+    stem : str or Path
+        The path without its suffix; its folder is created if missing.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The PNG and the SVG, in that order. Metadata are fixed (no software strings or dates),
+        so the same figure gives the same bytes.
+    """
     stem = Path(stem)
-    stem.parent.mkdir(parents=True, exist_ok=True)
     paths = []
     with plt.rc_context(STYLE):
         for ext, meta in (("png", {"Software": None}),
                           ("svg", {"Date": None, "Creator": None})):
             path = stem.with_suffix("." + ext)
-            with atomic_write(path) as tmp:
+            with write_with_manifest(path, format=ext) as tmp:
                 fig.savefig(tmp, format=ext, metadata=meta)
             paths.append(path)
     plt.close(fig)

@@ -20,6 +20,7 @@ from ..claims.evaluate import VERDICT_COLUMNS, literal_rows, status_counts, verd
 from ..claims.compare import STATUSES
 from ..claims.readings import AXES, ALL_AXES, ANY, baseline, literal_mask, option_text
 from ..claims.registry import load_figures, printed
+from ..manifests import read_verified
 
 TEMPLATE_DIR = Path(__file__).with_name("templates")
 PACKAGES = ("numpy", "scipy", "control", "slycot", "matplotlib", "pandas", "jinja2", "snakemake")
@@ -47,8 +48,16 @@ def git_commit(path="."):
         return "unknown"
 
 
-def _data_uri(path):
-    data = Path(path).read_bytes()
+def figure_data_uri(path):
+    """The PNG at ``path`` as a ``data:`` URI for the report, after verifying it against its manifest.
+
+    Raises
+    ------
+    replication.errors.OutputError
+        One line naming the figure when it is missing, has no manifest or does not match it
+        (:func:`replication.manifests.read_verified`): a damaged figure is never embedded.
+    """
+    data = read_verified(path, kind="figure")
     return "data:image/png;base64," + base64.b64encode(data).decode("ascii")
 
 
@@ -234,7 +243,8 @@ def build_context(claims, registry, config, figures, commit="unknown", generated
     config : dict
         Validated configuration.
     figures : dict
-        Figure key -> PNG path.
+        Figure key -> PNG path; each is verified against its manifest before it is embedded
+        (:func:`figure_data_uri`, an :class:`~replication.errors.OutputError` naming a damaged one).
     captions : sequence of Figure, optional
         The registry's ``figures`` section (default: :func:`replication.claims.registry.load_figures`).
     verdicts : pandas.DataFrame, optional
@@ -300,7 +310,7 @@ def build_context(claims, registry, config, figures, commit="unknown", generated
         "n_fragile": sum(c["n_fragile"] for c in summary),
         "summary": summary, "inputs": inputs, "readings": readings,
         "rel_tol": config["comparison"]["rel_tol"],
-        "figures": [{"key": k, "caption": captions[k].caption if k in captions else k, "src": _data_uri(p),
+        "figures": [{"key": k, "caption": captions[k].caption if k in captions else k, "src": figure_data_uri(p),
                      "supplementary": k in captions and captions[k].supplementary,
                      "claims": figure_claims(k, registry)} for k, p in figures.items()],
         "montecarlo": [] if montecarlo is None else montecarlo.to_dict("records"),

@@ -2,7 +2,7 @@
 from pathlib import Path
 
 from replication.config import validate_config
-from replication.files import atomic_write
+from replication.manifests import write_with_manifest
 from replication.claims.readings import ALL_AXES
 from replication.claims.registry import load_registry
 from replication.report.page import build_context, git_commit, render_report, rule_times, stage_tables
@@ -24,7 +24,7 @@ ctx = build_context(claims, load_registry(inp.registry), config, figures, commit
                     redesign=redesign_context(read_table(inp.redesign_summary), read_table(inp.redesign_bisection),
                                               read_json(inp.redesign_controller, ("plant", "controllers"))))
 html = render_report(ctx)
-with atomic_write(out.html) as tmp:
+with write_with_manifest(out.html, format="html") as tmp:     # verified before every run, like the tables
     tmp.write_text(html, encoding="utf-8")
 with open(snakemake.log[0], "w") as fh:  # noqa: F821
     fh.write(f"report: {out.html}\n")
