@@ -212,17 +212,31 @@ def time_figure(curves, columns, labels, ylabel, caption="", scale=1.0):
     return fig
 
 
+#: Fig. 15 draws no magnitude below this fraction of the largest |K_ij| of our controllers: entries that small
+#: are set by rounding (the realization's entries are known to about cond * eps relative to its norm, and the
+#: off-diagonal entries of the DK controller sit at 1e-7 to 1e-9 of it), and they changed with the BLAS kernel.
+BODE_FLOOR = 1e-6
+
+
 def bode_figure(bode, caption=""):
     """Replicated Fig. 15: |K_ij| of the full-order and the reduced 2nd-order controller,
-    with Eq. 40 for comparison."""
+    with Eq. 40 for comparison; one magnitude axis for all four entries, from :data:`BODE_FLOOR` times the
+    largest magnitude of our controllers (below it: the grey band, numerically zero) to above every curve."""
+    top = float(np.nanmax(bode[["full", "reduced"]].to_numpy()))
+    floor = BODE_FLOOR * top
+    ceiling = 10 * max(top, float(np.nanmax(bode["eq40"].to_numpy())))
     with plt.rc_context(STYLE):
         fig, axes = plt.subplots(2, 2, figsize=(9, 6.5), sharex=True)
         for ax, entry in zip(axes.ravel(), ("K11", "K12", "K21", "K22")):
             sel = bode[bode["entry"] == entry]
-            ax.loglog(sel["omega"], sel["full"], "-", label="full order (ours)")
-            ax.loglog(sel["omega"], sel["reduced"], "--", label="reduced, 2nd order (ours)")
+            ax.loglog(sel["omega"], np.maximum(sel["full"], floor), "-", label="full order (ours)")
+            ax.loglog(sel["omega"], np.maximum(sel["reduced"], floor), "--", label="reduced, 2nd order (ours)")
             ax.loglog(sel["omega"], sel["eq40"], ":", color="k", label="Eq. 40")
+            ax.axhspan(floor / 10, floor, color="0.85", lw=0)
+            ax.set_ylim(floor / 10, ceiling)
             ax.set_title(entry, fontsize=9)
+        axes[0, 1].text(0.02, 0.02, f"grey: below {BODE_FLOOR:g} of the largest |K_ij| (rounding level)",
+                        transform=axes[0, 1].transAxes, fontsize=7)
         for ax in axes[1]:
             ax.set_xlabel("frequency [rad/s]")
         axes[0, 0].legend(fontsize=7)
