@@ -7,6 +7,7 @@
 #
 #   bash tools/kernel-check.sh                  # default kernel against PRESCOTT
 #   bash tools/kernel-check.sh Haswell SkylakeX # default against each of these
+#   bash tools/kernel-check.sh default:1 Prescott:1   # KERNEL:THREADS (OPENBLAS_NUM_THREADS)
 #   CONFIGFILE=config/fast.yaml bash tools/kernel-check.sh
 #
 # OpenBLAS reads OPENBLAS_CORETYPE when it loads; `python -m threadpoolctl -i numpy` shows which kernel runs.
@@ -39,13 +40,18 @@ run() {   # run NAME [ENV...]: a full replication from scratch, its results copi
 run default
 status=0
 for k in "${kernels[@]}"; do
-  run "$k" OPENBLAS_CORETYPE="$k"
-  if replicate diff "$out/default" "$out/$k" > "$out/diff-default-$k.txt" 2>&1; then
-    echo "kernel-check: default and ${k}: $(tail -2 "$out/diff-default-$k.txt" | tr '\n' ' ')" >&2
+  kernel=${k%%:*}
+  envs=()
+  [ "$kernel" != default ] && envs+=(OPENBLAS_CORETYPE="$kernel")
+  [ "$k" != "$kernel" ] && envs+=(OPENBLAS_NUM_THREADS="${k#*:}")
+  name=${k/:/-threads}
+  run "$name" "${envs[@]}"
+  if replicate diff "$out/default" "$out/$name" > "$out/diff-default-$name.txt" 2>&1; then
+    echo "kernel-check: default and ${name}: $(tail -2 "$out/diff-default-$name.txt" | tr '\n' ' ')" >&2
   else
     rc=$?
-    echo "kernel-check: default and ${k} differ (exit ${rc}):" >&2
-    grep -E "\->|moved|changed" "$out/diff-default-$k.txt" | tail -40 >&2 || true
+    echo "kernel-check: default and ${name} differ (exit ${rc}):" >&2
+    grep -E "\->|moved|changed" "$out/diff-default-$name.txt" | tail -40 >&2 || true
     status=1
   fi
 done

@@ -44,8 +44,17 @@ class FigureCheck:
         return self.outcome in ("hash", "rms")
 
 
-def check_figures(figure_dir, baseline_dir, diff_dir, tol=RMS_TOL):
+def check_figures(figure_dir, baseline_dir, diff_dir, tol=RMS_TOL, tolerances=None):
     """Compare every baseline PNG with the regenerated one in ``figure_dir``.
+
+    Parameters
+    ----------
+    figure_dir, baseline_dir, diff_dir : str or Path
+    tol : float
+        RMS tolerance of the fallback comparison.
+    tolerances : dict, optional
+        Figure name -> its own RMS tolerance, at least ``tol`` (:func:`data_accuracy_rms`: a figure
+        drawn from results that are determined only to a stated accuracy).
 
     Returns
     -------
@@ -63,7 +72,8 @@ def check_figures(figure_dir, baseline_dir, diff_dir, tol=RMS_TOL):
         if known.get(expected.name) == sha256(actual):
             out.append(FigureCheck(expected.name, "hash"))
             continue
-        err = compare_images(str(expected), str(actual), tol=tol, in_decorator=True)
+        t = max(tol, (tolerances or {}).get(expected.name, tol))
+        err = compare_images(str(expected), str(actual), tol=t, in_decorator=True)
         if err is None:
             out.append(FigureCheck(expected.name, "rms"))
             continue
@@ -74,8 +84,35 @@ def check_figures(figure_dir, baseline_dir, diff_dir, tol=RMS_TOL):
                 shutil.copy(src, diff_dir / Path(src).name)
         if err.get("diff") and Path(err["diff"]).exists():
             Path(err["diff"]).unlink()           # matplotlib writes it beside the figure: never a figure itself
-        out.append(FigureCheck(expected.name, "different", f"RMS {err['rms']:.3g} > {tol} (diff saved in {diff_dir})"))
+        out.append(FigureCheck(expected.name, "different", f"RMS {err['rms']:.3g} > {t:.3g} (diff saved in {diff_dir})"))
     return out
+
+
+def data_accuracy_rms(render, data, perturbed, workdir):
+    """The RMS difference (0-255 grey levels) between a figure drawn from ``data`` and from ``perturbed``,
+    the same data changed by the accuracy the method that produced them states: the pixel tolerance that
+    accuracy implies, computed from the figure itself rather than taken from one machine's output.
+
+    Parameters
+    ----------
+    render : callable
+        ``render(data)`` -> matplotlib Figure.
+    data, perturbed
+        Arguments of ``render``.
+    workdir : str or Path
+        Where the two images are written.
+    """
+    import matplotlib.pyplot as plt
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for name, d in (("a.png", data), ("b.png", perturbed)):
+        fig = render(d)
+        fig.savefig(workdir / name, metadata={"Software": None})
+        plt.close(fig)
+        paths.append(str(workdir / name))
+    err = compare_images(paths[0], paths[1], tol=0, in_decorator=True)
+    return 0.0 if err is None else float(err["rms"])
 
 
 def update_baseline(figure_dir, baseline_dir):
