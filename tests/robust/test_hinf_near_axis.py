@@ -98,7 +98,12 @@ def check_on_original(P, r):
     CL = closed_loop(P, r.K)
     assert np.max(np.linalg.eigvals(CL.A).real) < 0
     assert r.gamma == pytest.approx(swept_peak(CL), rel=1e-6)
-    assert r.gamma == pytest.approx(hinfnorm(CL)[0], rel=1e-4 if r.shifted else 1e-8)
+    if not r.shifted:
+        assert r.gamma == pytest.approx(hinfnorm(CL)[0], rel=1e-8)
+    # With a shifted mode the loop keeps a pole 1e-8 or 1e-6 from the axis, and AB13DD's gain at omega = 0
+    # is evaluated with a nearly singular A: under OpenBLAS's Prescott kernel it reported 0.93256 where the
+    # direct solve at omega = 0 gives 0.93062 (S/T, 1e-8), so it is no reference there; the refined sweep
+    # above (numpy solves, omega = 0 included) is the independent one.
     assert r.gamma <= r.gamma_design * (1 + 1e-6) and r.gamma_design <= 1.002 * r.gamma_lower
     return CL
 
