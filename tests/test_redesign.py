@@ -192,7 +192,10 @@ def test_saved_controller_is_what_the_summary_reports(fast_run):
         assert 100 * (th.max() - theta_d) / theta_d == pytest.approx(_value(summary, design, "overshoot"),
                                                                      abs=0.5)
         assert np.abs(tau).max() == pytest.approx(_value(summary, design, "peak_torque"), rel=0.02)
-        assert theta_d - th[-1] == pytest.approx(_value(summary, design, "ss_error"), abs=2e-3 * theta_d)
+        # the summary's steady-state error is the exact final value of the stable loop, theta_d (1 - T(0)):
+        # here T(0) is python-control's DC gain of the loop rebuilt from the record (not the horizon's end)
+        T0 = float(np.asarray(control.dcgain(cl)).reshape(-1)[0])
+        assert theta_d * (1 - T0) == pytest.approx(_value(summary, design, "ss_error"), abs=1e-9 * theta_d)
 
 
 @pytest.mark.slow

@@ -132,7 +132,13 @@ def test_physical_sample_and_lft_equal_physical_from_parameters(zeta):
     Pu = uncertain_physical(nominal, BOX, J_TOT, PHI_TIP)
     assert Pu.shape == (2, 1) and Pu.nstates == 6
     w = np.array([0.3, 4.0, 60.0, 400.0])                 # the rigid-body double integrator: no omega = 0
-    assert relerr(response(Pu.nominal, w), response(physical_from_parameters(nominal, J_TOT, PHI_TIP), w)) < 1e-12
+    G = physical_from_parameters(nominal, J_TOT, PHI_TIP)
+    # two realizations of one system, each evaluated by a backward-stable solve of (j w I - A): they agree to
+    # the first-order bound n eps cond(j w I - A) (6.2e-10 here; 1.55e-12 measured under Prescott, 1e-12 was
+    # one machine's margin, not a bound)
+    A = np.asarray(G.A)
+    bound = A.shape[0] * np.finfo(float).eps * max(np.linalg.cond(1j * x * np.eye(A.shape[0]) - A) for x in w)
+    assert relerr(response(Pu.nominal, w), response(G, w)) < bound
     rng = np.random.default_rng(7)
     for d in [rng.uniform(-1, 1, 6) for _ in range(8)] + [np.ones(6), -np.ones(6)]:
         v = values_at(PAPER, d)
