@@ -204,8 +204,9 @@ properties:
         maximum: 0.001
         description: >-
           Relative size of the perturbation of the generalised plant's A matrix (entry (i, j) times 1 + probe (-1)^(i+j))
-          with which the DK-iteration is run a second time; its result (converged, kept iterate, order, peak mu within
-          TolPerf) counts as determined only when both runs agree (0: no probe).
+          with which a converged DK-iteration is run a second time; its result (converged, kept iterate, order, peak mu
+          within TolPerf) counts as determined only when both runs agree (0: no probe; a run that did not converge is
+          not determined and gets no probe).
         default: 1.0e-10
       n_points: {type: integer, minimum: 50, maximum: 5000, description: Log-spaced frequencies of the DK grid (plus points at the resonances)., default: 300}
       accuracy_tol:

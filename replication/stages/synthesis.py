@@ -141,7 +141,7 @@ def compute(config, parameters, registry=None):
             try:
                 res = musyn(P, 2, 2, [[2, 2], [2, 2]], omega, max_iter=sy["max_iter"], verbose=True)
                 probe = None
-                if sy["probe"] > 0:
+                if sy["probe"] > 0 and res.converged:     # a run that did not converge is undetermined already
                     print(f"musyn (probe: A perturbed by {sy['probe']:g} relative): {label(r)}", flush=True)
                     try:
                         probe = musyn(perturbed(P, sy["probe"]), 2, 2, [[2, 2], [2, 2]], omega,
@@ -157,7 +157,7 @@ def compute(config, parameters, registry=None):
                 hist.append({**axis_values(r), **h.to_dict()})
             K = res.K
             why = dk_undetermined(res, probe, sy["probe"])
-            ev = f"{wev}; {dk_summary(res)}" + (f"; {probe_summary(probe, sy['probe'])}" if sy["probe"] > 0 else "")
+            ev = f"{wev}; {dk_summary(res)}" + (f"; {probe_summary(probe, sy['probe'])}" if probe is not None else "")
             undecided = bool(why)
             rows.append(quantity_row("k_order", UNDEFINED if undecided else K.nstates, r, evidence=(
                 f"not determined: {why}, so the order of its kept iterate ({K.nstates}) is that of an arbitrary "
