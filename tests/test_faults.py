@@ -126,6 +126,18 @@ def _claims(path):
     return pd.read_csv(path / "results" / "claims.csv", keep_default_na=False)[keep].reset_index(drop=True)
 
 
+def _idle_copy(tmp_path, fast_run):
+    """A copy of the finished fast run in ``tmp_path / "work"`` on which a dry run has nothing to do:
+    (the run's folder, its configuration, its claims, the copy)."""
+    ref_dir, cfg, _, _, ref = fast_run
+    assert ref.returncode == 0
+    work = tmp_path / "work"
+    _copy_run(ref_dir, work)
+    nothing = _replicate_in(work, cfg, "-n")
+    assert nothing.returncode == 0 and "Nothing to be done" in nothing.stdout + nothing.stderr, nothing.stdout[-3000:]
+    return ref_dir, cfg, _claims(ref_dir), work
+
+
 def _copy_run(ref_dir, work):
     import shutil
     shutil.copytree(ref_dir, work, copy_function=shutil.copy2, symlinks=True)
@@ -142,13 +154,7 @@ def test_damaged_and_deleted_tables_are_rebuilt_never_served(tmp_path, fast_run)
     truncated at a line boundary, one overwritten with garbage and one deleted are each rebuilt
     by the next `replicate`, which ends with exactly the clean run's claims."""
     import yaml
-    ref_dir, cfg, _, _, ref = fast_run
-    assert ref.returncode == 0
-    reference = _claims(ref_dir)
-    work = tmp_path / "work"
-    _copy_run(ref_dir, work)
-    nothing = _replicate_in(work, cfg, "-n")
-    assert nothing.returncode == 0 and "Nothing to be done" in nothing.stdout + nothing.stderr, nothing.stdout[-3000:]
+    ref_dir, cfg, reference, work = _idle_copy(tmp_path, fast_run)
 
     raw = yaml.safe_load(Path(cfg).read_text())                 # equivalent, keys reordered
     reordered = tmp_path / "reordered.yaml"
@@ -183,13 +189,7 @@ def test_damaged_figures_and_report_are_rebuilt_never_served(tmp_path, fast_run)
     are each found by the next `replicate` (one line naming it), rebuilt, and match their manifests
     again; the figure is byte-identical to the clean run's and the claims are unchanged."""
     from replication.manifests import file_problem
-    ref_dir, cfg, _, _, ref = fast_run
-    assert ref.returncode == 0
-    reference = _claims(ref_dir)
-    work = tmp_path / "work"
-    _copy_run(ref_dir, work)
-    nothing = _replicate_in(work, cfg, "-n")
-    assert nothing.returncode == 0 and "Nothing to be done" in nothing.stdout + nothing.stderr, nothing.stdout[-3000:]
+    ref_dir, cfg, reference, work = _idle_copy(tmp_path, fast_run)
 
     figure = work / "figures" / "fig10.png"
     data = figure.read_bytes()

@@ -44,6 +44,14 @@ def fragility(entry, value, status, quantity_row, rel_tol):
     return m, acc, bool(math.isfinite(m) and math.isfinite(acc) and m <= acc)
 
 
+def n_fragile(rows):
+    """How many of the claim rows ``rows`` are fragile (the ``fragile`` column as written or read back from
+    CSV: a bool or its text; 0 without the column)."""
+    if "fragile" not in rows:
+        return 0
+    return int(rows["fragile"].map(lambda x: str(x).lower() == "true").sum())
+
+
 def _num(x):
     try:
         x = float(x)
@@ -236,6 +244,5 @@ def verdicts(claims, baseline_reading):
                     "n_readings": len(rows),
                     "n_determined": int((~rows["status"].isin(["not-determinable", "pending"])).sum()),
                     "flipped_by": "; ".join(_flipping_axes(rows)),
-                    "n_fragile": int(rows["fragile"].map(lambda x: str(x).lower() == "true").sum())
-                    if "fragile" in rows else 0})
+                    "n_fragile": n_fragile(rows)})
     return pd.DataFrame(out, columns=list(VERDICT_COLUMNS))

@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from ..claims.evaluate import VERDICT_COLUMNS, literal_rows, status_counts, verdicts as claim_verdicts
+from ..claims.evaluate import VERDICT_COLUMNS, literal_rows, n_fragile, status_counts, verdicts as claim_verdicts
 from ..claims.compare import STATUSES
 from ..claims.readings import AXES, ALL_AXES, ANY, baseline, literal_mask, option_text
 from ..claims.registry import load_figures, printed
@@ -270,7 +270,7 @@ def build_context(claims, registry, config, figures, commit="unknown", generated
             "table": f"results/{e.stage}/quantities.csv", "source_quantity": e.replicated.get("quantity", ""),
             "across": [(s, int(across[s])) for s in STATUSES if s in across],
             "n_readings": len(rows),
-            "n_fragile": int(rows["fragile"].map(lambda x: str(x).lower() == "true").sum()) if "fragile" in rows else 0,
+            "n_fragile": n_fragile(rows),
             "rows": rows.to_dict("records"),
         })
     readings = []
