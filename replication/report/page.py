@@ -193,6 +193,15 @@ def findings(verdict_table, summary, figure_keys, claims=None):
     return out
 
 
+def accuracy_levels(claims):
+    """(accuracy, number of rows) of every stated accuracy in ``claims``, smallest first (the report's
+    fragility paragraph: the numbers come from the run, not the template)."""
+    if "accuracy" not in claims:
+        return []
+    acc = pd.to_numeric(claims["accuracy"], errors="coerce").dropna()
+    return [(float(a), int(n)) for a, n in acc.value_counts().sort_index().items()]
+
+
 REDESIGN_QUANTITIES = ("design_box", "order", "nominal_stability", "rp_mu", "np_mu", "rs_mu_complex", "rs_margin_lower",
                        "rs_margin_upper", "mc_stable_fraction", "mc_spec_fraction", "overshoot", "rise_time",
                        "ss_error", "peak_torque", "peak_tip", "spec_met", "within_budget", "worst_corner_overshoot",
@@ -308,6 +317,7 @@ def build_context(claims, registry, config, figures, commit="unknown", generated
         "all_counts": status_counts(claims),
         "n_claims": len(summary), "n_rows": len(claims), "statuses": STATUSES,
         "n_fragile": sum(c["n_fragile"] for c in summary),
+        "accuracy_levels": accuracy_levels(claims),
         "summary": summary, "inputs": inputs, "readings": readings,
         "rel_tol": config["comparison"]["rel_tol"],
         "figures": [{"key": k, "caption": captions[k].caption if k in captions else k, "src": figure_data_uri(p),
