@@ -351,6 +351,102 @@ def test_modal_quantities(modal, cfg):
             assert got == r[name]
 
 
+def tip_mass_roots_own(r, n):
+    """First n roots of the clamped-free beam with a tip point mass m_p, r = m_p / (rho l):
+    1 + cos L cosh L + r L (cos L sinh L - sin L cosh L) = 0 (e.g. Blevins, Formulas for natural
+    frequency, beam with end mass), divided by cosh L; one root in each ((i - 1) pi, i pi) for the
+    first few (the cantilever's lie near (i - 1/2) pi, the tip mass lowers them)."""
+    from scipy.optimize import brentq
+    f = lambda L: 1 / np.cosh(L) + np.cos(L) + r * L * (np.cos(L) * np.tanh(L) - np.sin(L))
+    return np.array([brentq(f, (i - 1) * np.pi + 1e-9, i * np.pi, xtol=1e-15) for i in range(1, n + 1)])
+
+
+def test_modal_consistent_arm_omega_rows(modal, cfg):
+    """arm_model = consistent: two omega rows, the hub-held frequencies of the two-mode assumed-modes arm
+    (beam data as printed, the fast config's first beam_data option; the other modal axes "*"), rebuilt
+    from the closed forms of the normalised cantilever modes (phi_i(l) = 2 (-1)^(i+1), K_qq = EI
+    diag(lambda_i^4), M_qq = rho I + m_p phi(l) phi(l)^T for l = 1 m); Rayleigh-Ritz upper bounds of the
+    exact tip-mass roots, within 0.1 % (mode 1, measured 0.095 %) and 1.5 % (mode 2, measured 1.47 %).
+    The printed model's rows carry arm_model = printed, and the literal rows are still the printed model's
+    Eq. 10 at the literal modal reading."""
+    from replication.claims.readings import baseline, literal_mask
+    assert list(cfg["readings"]["arm_model"]) == ["printed", "consistent"]
+    q, co = modal["quantities"], modal["coefficients"]
+    om = q[q["quantity"] == "omega"]
+    cons = om[om["arm_model"] == "consistent"].sort_values("index")
+    assert list(cons["index"]) == [1, 2]
+    assert set(cons["lambdas"]) == set(cons["normalisation"]) == set(cons["payload_term"]) == {"*"}
+    assert set(cons["beam_data"]) == {"printed"}
+    assert set(om["arm_model"]) == {"printed", "consistent"}
+    assert len(om[om["arm_model"] == "printed"]) == len(co)
+    # Rayleigh-Ritz with the two exact cantilever modes, by hand
+    lam = np.array(LAMBDA_TEXTBOOK[:2])
+    tip = np.array([2.0, -2.0])
+    Mqq = RHO * np.eye(2) + M_P * np.outer(tip, tip)
+    Kqq = E * I_PRINTED * np.diag(lam ** 4)
+    ritz = np.sqrt(np.sort(np.linalg.eigvals(np.linalg.solve(Mqq, Kqq)).real))
+    got = cons["value"].to_numpy()
+    np.testing.assert_allclose(got, ritz, rtol=1e-7)          # LAMBDA_TEXTBOOK has 9 digits
+    # the exact clamped beam with tip mass, from its frequency equation
+    exact = tip_mass_roots_own(M_P / (RHO * 1.0), 2) ** 2 * np.sqrt(E * I_PRINTED / RHO)
+    np.testing.assert_allclose(exact, [7.954, 64.03], atol=5e-3)
+    err = got / exact - 1
+    assert np.all(err > 0), err                                # upper bounds
+    assert err[0] < 1e-3 and err[1] < 1.5e-2, err
+    for (_, row), w in zip(cons.iterrows(), exact):
+        ev = row["evidence"]
+        assert "clamped frequency (hub held" in ev and "assumed-modes Lagrangian arm with 2 modes" in ev, ev
+        assert "tip-mass frequency equation" in ev and f"{w:.4f} rad/s" in ev, ev
+    # the literal reading: exactly one omega row per mode, the printed model's (Eq. 10 at the literal modal
+    # reading, as before this reading had rows here)
+    lit = om[literal_mask(om, baseline(cfg["readings"]))].sort_values("index")
+    assert list(lit["index"]) == [1, 2] and set(lit["arm_model"]) == {"printed"}
+    base = co[(co["lambdas"] == "printed") & (co["normalisation"] == "closed_form") & (co["beam_data"] == "printed")
+              & (co["payload_term"] == "printed")].sort_values("mode")
+    np.testing.assert_array_equal(lit["value"].to_numpy(), base["omega"].to_numpy())
+
+
+def test_modal_omega_claims_under_both_arm_models(modal, cfg, registry):
+    """Eqs. 35-36 evaluated from the stage's table: each has a row under arm_model = consistent (discrepant:
+    7.96 and 64.97 rad/s against the printed 10.2 and 104.1, far outside the 2 % close band), while the
+    literal row stays the printed model's; arm_model alone flips the claim."""
+    from replication.claims.evaluate import evaluate_claims, literal_rows, verdicts
+    from replication.claims.readings import baseline
+    claims = evaluate_claims([e for e in registry if e.stage == "modal"], {"modal": modal["quantities"]})
+    base = baseline(cfg["readings"])
+    lit = literal_rows(claims, base).set_index("id")
+    ver = verdicts(claims, base).set_index("id")
+    for cid, published in (("eq35.omega1", OMEGA[0]), ("eq36.omega2", OMEGA[1])):
+        rows = claims[claims["id"] == cid]
+        cons = rows[rows["reading"].str.contains("arm_model=consistent", regex=False)]
+        assert len(cons) == 1, rows["reading"].tolist()
+        assert cons["reading"].item() == "beam_data=printed, arm_model=consistent"
+        assert cons["status"].item() == "discrepant"
+        assert abs(float(cons["rel_error"].item())) > 0.2
+        assert float(cons["published"].item()) == published
+        assert "arm_model=printed" in lit.loc[cid, "reading"]
+        assert lit.loc[cid, "status"] in ("reproduced", "close")
+        assert "arm_model" in ver.loc[cid, "flipped_by"].split("; ")
+
+
+@pytest.mark.parametrize("arms", [["printed"], ["consistent"], ["consistent", "printed"]])
+def test_modal_omega_rows_follow_the_configured_arm_models(cfg, registry, arms):
+    """Consistent rows only when arm_model includes consistent, the printed model's only when it includes
+    printed; the literal reading (first option) has exactly one row per claim, of the first arm model."""
+    from replication.claims.evaluate import evaluate_claims
+    from replication.claims.readings import baseline, literal_mask
+    from replication.stages import modal as stage
+    c = {**cfg, "readings": {**cfg["readings"], "arm_model": arms}}
+    q = stage.compute(c)["quantities"]
+    om = q[q["quantity"] == "omega"]
+    assert set(om["arm_model"]) == set(arms)
+    assert (om["arm_model"] == "consistent").sum() == (2 if "consistent" in arms else 0)
+    claims = evaluate_claims([e for e in registry if e.id in ("eq35.omega1", "eq36.omega2")], {"modal": q})
+    lit = claims[literal_mask(claims, baseline(c["readings"]))]
+    assert sorted(lit["id"]) == ["eq35.omega1", "eq36.omega2"]          # one literal row per claim, not more
+    assert set(lit["arm_model"]) == {arms[0]}
+
+
 # ---------------------------------------------------------------------------------------------
 # plants
 # ---------------------------------------------------------------------------------------------
