@@ -17,17 +17,19 @@ def _dk_tolerances(tmp):
     tolerance is the RMS that a TolPerf change of their data makes in the figure itself
     (:func:`data_accuracy_rms`), never below RMS_TOL."""
     from replication.report.figure_baseline import data_accuracy_rms
-    from replication.report.figures import bode_figure, redesign_figure
+    from replication.claims.registry import printed
+    from replication.report.figures import bode_figure, controller_order, redesign_figure
     from replication.robust.dk import MusynResult
     from replication.tables import read_table
     tol = MusynResult.__dataclass_fields__["tol_perf"].default
     res = tmp / "results"
     bode = read_table(res / "synthesis" / "bode.csv")
+    order = controller_order(read_table(res / "synthesis" / "controller.csv"))
     mu, resp = read_table(res / "redesign" / "mu.csv"), read_table(res / "redesign" / "responses.csv")
     scale = lambda df, cols: df.assign(**{c: df[c] * (1 + tol) for c in cols})
     work = tmp / "tolerance-figures"
     return {
-        "fig15.png": data_accuracy_rms(lambda b: bode_figure(b, "Fig. 15"), bode,
+        "fig15.png": data_accuracy_rms(lambda b: bode_figure(b, "Fig. 15", order, printed("dk.order")), bode,
                                        scale(bode, ["full", "reduced"]), work / "fig15"),
         "fig11_redesign.png": data_accuracy_rms(lambda d: redesign_figure(*d, "Fig. 11 (redesign)"), (mu, resp),
                                                 (scale(mu, ["rp_mu", "np_mu", "rs_mu"]),

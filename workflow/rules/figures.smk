@@ -96,6 +96,7 @@ rule figure_fig15:
     """Replicated Fig. 15: Bode magnitudes of our full and reduced controllers."""
     input:
         bode="results/synthesis/bode.csv",
+        controller="results/synthesis/controller.csv",
         code=code_inputs("figure_fig15"),
     output:
         png="figures/fig15.png",
