@@ -554,7 +554,7 @@ entries:
   replicated: {quantity: wmt_peak}
 - id: fig10.margin
   location: Sec. 4.3
-  quantity: "factor by which the uncertainty may grow before instability, 1 / ||W_m T||_inf"
+  quantity: "factor by which the uncertainty may grow before instability (printed as 1 / ||W_m T||_inf = 1/0.2); computed as 1 / mu_Delta(N_11), the RS quantity of Eq. 25"
   published: "5"
   unit: "-"
   kind: value

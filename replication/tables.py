@@ -24,10 +24,13 @@ QUANTITY_COLUMNS = ("quantity", "index") + ALL_AXES + ("value", "text", "evidenc
 #: threshold (e.g. |e / tol - 1| for "e <= tol"); ``accuracy``, the relative numerical accuracy of the method
 #: that produced the value (a refined peak's location, a bisection's or an iteration's tolerance). A claim
 #: row whose margin to a status boundary is within its accuracy is fragile (:mod:`replication.claims.evaluate`).
-ACCURACY_COLUMNS = ("margin", "accuracy")
+#: ``lower``, ``upper``: the value is known only to lie in this interval (a robstab margin, a mu bracket); the
+#: claim is decided by the interval (:func:`replication.claims.compare.compare`, ``bracket``).
+ACCURACY_COLUMNS = ("margin", "accuracy", "lower", "upper")
 
 
-def quantity_row(quantity, value, reading=None, index=0, evidence="", margin=math.nan, accuracy=math.nan):
+def quantity_row(quantity, value, reading=None, index=0, evidence="", margin=math.nan, accuracy=math.nan,
+                 bracket=None):
     """One row of a quantities table.
 
     Parameters
@@ -46,6 +49,9 @@ def quantity_row(quantity, value, reading=None, index=0, evidence="", margin=mat
         For a truth value: the relative distance of the number it is decided from to its threshold.
     accuracy : float, optional
         Relative numerical accuracy of the method that produced the value (or the number behind it).
+    bracket : (float, float), optional
+        The value is known only to lie in [lower, upper] (``upper`` may be inf); ``value`` is then a
+        representative point (e.g. the certified end) and the claim is decided by the interval.
     """
     reading = reading or {}
     row = {"quantity": quantity, "index": int(index)}
@@ -59,6 +65,10 @@ def quantity_row(quantity, value, reading=None, index=0, evidence="", margin=mat
         row["value"], row["text"] = float(value), ""
     row["evidence"] = evidence
     row["margin"], row["accuracy"] = float(margin), float(accuracy)
+    lo, hi = (math.nan, math.nan) if bracket is None else (float(bracket[0]), float(bracket[1]))
+    if bracket is not None and not lo <= hi:
+        raise ValueError(f"quantity {quantity!r}: bracket: expected lower <= upper, got [{lo!r}, {hi!r}]")
+    row["lower"], row["upper"] = lo, hi
     return row
 
 

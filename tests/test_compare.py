@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from replication.claims.compare import STATUSES, compare, round_printed
+from replication.claims.compare import STATUSES, UNSTABLE, compare, round_printed, unstable_evidence
 
 
 @pytest.mark.parametrize("published, value, status", [
@@ -86,3 +86,68 @@ def test_undefined_under_a_reading_is_not_determinable():
 def test_tiny_values_keep_significant_digits():
     c = compare("5", 2.6e-4, "digits")
     assert c.status == "discrepant" and c.replicated == "0.00026"
+
+
+# --- one rule per kind of evidence (issue 23) -------------------------------------------------------------
+
+@pytest.mark.parametrize("published, rule", [("5", "digits"), ("10", "at_most"), ("1", "below"),
+                                             ("holds", "holds"), ("stable", "category")])
+def test_an_unstable_loop_contradicts_every_rule(published, rule):
+    """A quantity of an unstable loop has no value: whatever the claim's rule, it is contradicted, shown as
+    "unstable" (never an inf that the digits rule would call discrepant and at_most contradicted)."""
+    c = compare(published, UNSTABLE, rule)
+    assert (c.status, c.replicated) == ("contradicted", "unstable")
+
+
+def test_unstable_evidence_names_the_pole():
+    assert unstable_evidence(1.518, "closed loop with Eq. 44") == "unstable, max Re p = 1.52 (closed loop with Eq. 44)"
+    assert unstable_evidence(0.0, cls="marginal").startswith("not stable (poles on the imaginary axis)")
+
+
+@pytest.mark.parametrize("published, bracket, status", [
+    ("5", (0.0028, 1.336), "discrepant"),       # Sec. 4.3's margin against robstab's interval: 5 lies outside
+    ("5", (0.0028, math.inf), "not-determinable"),   # no destabilising point found: 5 may lie inside
+    ("5", (6.0, math.inf), "discrepant"),       # certified above the close band: every value exceeds it
+    ("5", (4.6, 5.4), "reproduced"),            # every value rounds to 5
+    ("5", (4.6, 5.6), "not-determinable"),      # 5.6 rounds to 6
+    ("5", (4.0, 6.0), "not-determinable"),      # discrepant at both ends, on either side of 5
+    ("104.1", (104.11, 104.14), "reproduced"),
+    ("104.1", (104.16, 104.2), "close"),        # one side of the printed value, within 2 %
+    ("104.1", (103.0, 104.5), "not-determinable"),
+    ("1", (0.4, 0.9), "reproduced"),            # below: the whole interval below the threshold
+    ("1", (1.4, 1.9), "contradicted"),
+    ("1", (0.4, 1.9), "not-determinable"),
+])
+def test_a_bracket_decides_what_it_can(published, bracket, status):
+    rule = "below" if published == "1" else "digits"
+    c = compare(published, bracket[0], rule, bracket=bracket)
+    assert c.status == status, c.reason
+    assert c.replicated.startswith("[")
+
+
+@given(st.floats(-1e3, 1e3), st.floats(0, 1e3), st.sampled_from(["5", "104.1", "0.83", "-0.45"]))
+def test_a_decided_bracket_agrees_with_every_point_in_it(lo, width, published):
+    """The bracket's status, when decided, is the status of each of its points (checked at 9 of them)."""
+    hi = lo + width
+    c = compare(published, lo, "digits", bracket=(lo, hi))
+    if c.status != "not-determinable":
+        for k in range(9):
+            assert compare(published, lo + width * k / 8, "digits").status == c.status
+
+
+def test_a_point_bracket_is_the_point():
+    for v in (0.2, 4.9, 5.0, 5.2, 3838.6):
+        assert compare("5", v, "digits", bracket=(v, v)).status == compare("5", v, "digits").status
+
+
+def test_a_reversed_bracket_is_refused():
+    with pytest.raises(ValueError, match="lower <= upper"):
+        compare("5", 1.0, "digits", bracket=(2.0, 1.0))
+
+
+def test_the_unstable_marker_is_not_the_stability_class():
+    """A category claim whose printed value is the stability class "unstable" (Fig. 7) compares it as a value:
+    the marker of an unstable loop's quantity is a different string."""
+    assert UNSTABLE != "unstable"
+    assert compare("unstable", "unstable", "category").status == "reproduced"
+    assert compare("stable", "unstable", "category").status == "contradicted"

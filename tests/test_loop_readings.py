@@ -25,6 +25,7 @@ import scipy.linalg
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
+from replication.claims.compare import UNSTABLE
 from replication.config import ConfigError, validate_config
 
 from .independent_norm import assert_hinf_norm
@@ -369,10 +370,10 @@ def test_mu_consistent_peaks(mu_tables, cfg):
             if classify(p44) == "stable":
                 assert_hinf_norm(npk, wp_s(G, k44_ss()), what=(z, loop, "np_peak"))
             else:
-                assert np.isinf(npk)
+                assert _one(rows, "np_peak")["text"] == UNSTABLE
                 for name in ("wmt_peak", "ks_peak"):
-                    assert np.isinf(_one(rows, name)["value"]), name
-                assert _one(rows, "rs_margin")["value"] == 0.0
+                    assert _one(rows, name)["text"] == UNSTABLE, name
+                assert set(rows[rows["quantity"] == "rs_margin"]["text"]) == {UNSTABLE}
             sel = consistent_rows(ctl, z, loop)
             assert sorted(sel["controller"]) == ["eq40", "eq44", "ours"]
             for name, K in (("eq40", k40_ss()), ("eq44", k44_ss()), ("ours", pd_controller())):
@@ -405,10 +406,9 @@ def _check_physical_rows(rows, G, K, t):
     th, tip, tau = step_responses(G, K, t)
     if not stable:
         assert np.nanmax(np.abs(th)) > 1e6 * THETA_D or not np.all(np.isfinite(th))      # it diverges
-        for name in ("overshoot_nominal", "rise_time_nominal", "ss_error_nominal", "peak_torque_nominal"):
-            assert np.isinf(_one(rows, name)["value"]), name
-        assert _one(rows, "spec_met_nominal")["text"] == "false"
-        assert _one(rows, "tip_vibration_suppressed")["text"] == "false"
+        for name in ("overshoot_nominal", "rise_time_nominal", "ss_error_nominal", "peak_torque_nominal",
+                     "spec_met_nominal", "tip_vibration_suppressed"):
+            assert _one(rows, name)["text"] == UNSTABLE, name
         return False
     overshoot = 100 * (th.max() - THETA_D) / THETA_D
     assert _one(rows, "overshoot_nominal")["value"] == pytest.approx(overshoot, rel=1e-6, abs=1e-6)

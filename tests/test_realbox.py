@@ -8,7 +8,7 @@ import control
 import numpy as np
 import pytest
 
-from replication.claims.compare import UNDEFINED
+from replication.claims.compare import UNDEFINED, UNSTABLE
 from replication.model.plant import PlantParameters, physical_from_parameters, plant_ss
 from replication.robust.lti import stability_class
 from replication.robust.robstab import RobstabResult
@@ -49,9 +49,11 @@ def test_rs_status_rules_follow_the_bounds():
     assert rs_value(_result(2.0, 3.0))[0] == pytest.approx(0.5)          # certified stable: mu <= 1/2
     assert rs_value(_result(0.2, 0.5))[0] == pytest.approx(2.0)          # destabilised inside: mu >= 2
     assert rs_value(_result(0.5, 2.0))[0] is UNDEFINED                    # straddles 1
-    assert rs_value(_result(0.0, 0.0))[0] == np.inf                      # unstable at the centre
-    assert margin_value(_result(1.0, 1.005))[0] == pytest.approx(1.0)
-    assert margin_value(_result(1.0, 1.5))[0] is UNDEFINED
+    assert rs_value(_result(0.0, 0.0))[0] == UNSTABLE                    # unstable at the centre
+    # the margin is the interval [certified, confirmed]: the claim is decided by it (compare's bracket rule)
+    assert margin_value(_result(1.0, 1.005))[2] == (1.0, 1.005)
+    assert margin_value(_result(1.0, 1.5))[:1] + margin_value(_result(1.0, 1.5))[2:] == (1.0, (1.0, 1.5))
+    assert margin_value(_result(0.0, 0.0))[0] == UNSTABLE and margin_value(_result(0.0, 0.0))[2] is None
 
 
 def test_realbox_rows_extend_the_mu_and_stability_claims():

@@ -195,7 +195,8 @@ def test_saved_controller_is_what_the_summary_reports(fast_run):
         # the summary's steady-state error is the exact final value of the stable loop, theta_d (1 - T(0)):
         # here T(0) is python-control's DC gain of the loop rebuilt from the record (not the horizon's end)
         T0 = float(np.asarray(control.dcgain(cl)).reshape(-1)[0])
-        assert theta_d * (1 - T0) == pytest.approx(_value(summary, design, "ss_error"), abs=1e-9 * theta_d)
+        assert np.rad2deg(theta_d * (1 - T0)) == pytest.approx(_value(summary, design, "ss_error"),
+                                                               abs=1e-9 * 35.0)      # in deg, as the paper
 
 
 @pytest.mark.slow

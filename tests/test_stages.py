@@ -26,6 +26,8 @@ import control
 import numpy as np
 import pandas as pd
 import pytest
+
+from replication.claims.compare import UNSTABLE
 from scipy.integrate import quad
 
 from replication.config import load_config
@@ -819,11 +821,14 @@ def test_mu_curves_against_singular_values(mu_tables, cfg):
     S0 = np.asarray(control.evalfr(S, 0))
     assert _q(q, "np_peak", **lit)["value"].item() == pytest.approx(1.82 / 2e-4 * sigma_max(S0), rel=1e-6)
     assert _q(q, "np_peak", **lit)["value"].item() > 4 * sigma_max(wp * m["S"]).max()
-    wmt = _q(q, "wmt_peak", **lit)["value"].item()
-    assert _q(q, "rs_margin", **lit)["value"].item() == pytest.approx(1 / wmt, rel=1e-12)
     T1 = control.feedback(Ks * Gs, I2)
     # one full complex block: mu = sigma-bar, the RS peak is ||W_m T_1||_inf
-    assert_hinf_norm(_q(q, "rs_peak", delta_structure="full", **lit)["value"].item(), Wm2 * T1, what="rs_peak")
+    rs = _q(q, "rs_peak", delta_structure="full", **lit)["value"].item()
+    assert_hinf_norm(rs, Wm2 * T1, what="rs_peak")
+    # the margin of Sec. 4.3 is 1 / mu_Delta(N_11): one definition with RS (Eq. 25), not the output-side W_m T
+    assert _q(q, "rs_margin", delta_structure="full", **lit)["value"].item() == pytest.approx(1 / rs, rel=1e-12)
+    assert_hinf_norm(1 / _q(q, "rs_margin", delta_structure="full", **lit)["value"].item(), Wm2 * T1,
+                     what="1 / rs_margin")
     assert _q(q, "all_achieved", delta_structure="full", n12="eq28", **lit)["text"].item() == "false"
 
 
@@ -837,8 +842,8 @@ def test_mu_rp_at_least_np_and_rs_on_every_row(mu_tables):
         key = {a: row[a] for a in axes}
         npk = _q(q, "np_peak", **key)["value"].item()
         rs = _q(q, "rs_peak", delta_structure=row["delta_structure"], **key)["value"].item()
-        if np.isinf(row["value"]):
-            assert np.isinf(npk)
+        if row["text"] == UNSTABLE:
+            assert _q(q, "np_peak", **key)["text"].item() == UNSTABLE
             continue
         assert row["value"] >= max(npk, rs) * (1 - 1e-6), key
 
@@ -867,8 +872,8 @@ def test_mu_limit_and_per_controller_verdicts(mu_tables, parameters, coefficient
                 if classify(p) != "stable":
                     assert np.isinf(row[["np", "rs", "rp", "wmt", "ks"]].to_numpy(float)).all()
             if classify(independent_poles(key, parameters, coefficients, loop, "eq44", "nominal")) != "stable":
-                assert np.isinf(_q(q, "np_peak", **axes)["value"].item())
-                assert _q(q, "rs_margin", **axes)["value"].item() == 0.0
+                assert _q(q, "np_peak", **axes)["text"].item() == UNSTABLE
+                assert set(_q(q, "rs_margin", **axes)["text"]) == {UNSTABLE}     # one row per delta_structure
 
 
 # ---------------------------------------------------------------------------------------------
@@ -924,10 +929,13 @@ def test_timeresp_verdicts_follow_the_closed_loop_poles(timeresp, parameters, co
         s_n = classify(independent_poles(key, parameters, coefficients, "physical", "eq44", "nominal")) == "stable"
         s_p = classify(independent_poles(key, parameters, coefficients, "physical", "eq44", "perturbed")) == "stable"
         if not s_n:
-            for name in ("overshoot_nominal", "rise_time_nominal", "ss_error_nominal", "peak_torque_nominal"):
-                assert np.isinf(_q(q, name, **axes)["value"].item()), name
-            assert _q(q, "spec_met_nominal", **axes)["text"].item() == "false"
-            assert _q(q, "tip_vibration_suppressed", **axes)["text"].item() == "false"
+            # one rule for an unstable loop: every step quantity is the marker, with one evidence text
+            names = ("overshoot_nominal", "rise_time_nominal", "ss_error_nominal", "peak_torque_nominal",
+                     "settling_time_nominal", "spec_met_nominal", "tip_vibration_suppressed")
+            rows = [_q(q, name, **axes) for name in names]
+            assert all(r["text"].item() == UNSTABLE for r in rows), names
+            assert len({r["evidence"].item() for r in rows}) == 1 and rows[0]["evidence"].item().startswith(
+                ("unstable, max Re p = ", "not stable (poles on the imaginary axis), max Re p = "))
         if not (s_n and s_p):
             assert _q(q, "tip_perturbed_larger", **axes)["text"].item() == "undefined"
             assert _q(q, "torque_perturbed_larger", **axes)["text"].item() == "undefined"

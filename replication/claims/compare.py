@@ -5,7 +5,8 @@ Statuses, in the order they are decided:
 ``not-determinable``
     The paper does not give the value (``published: null``), or the stage found
     the quantity undefined under the reading (it reports :data:`UNDEFINED`, e.g.
-    the angle of a loop reading that has no angle).
+    the angle of a loop reading that has no angle), or the value is known only as
+    an interval that straddles a status boundary (below).
 ``pending``
     The stage that computes the value does not exist yet, or produced no value.
 ``reproduced``
@@ -17,7 +18,30 @@ Statuses, in the order they are decided:
 ``discrepant``
     ``digits`` only: outside the tolerance.
 ``contradicted``
-    ``category``, ``holds``, ``at_most``, ``below``: computed false.
+    ``category``, ``holds``, ``at_most``, ``below``: computed false. Also, under
+    every rule, a quantity of a closed loop that is not stable (the stage reports
+    :data:`UNSTABLE`): an unstable loop has no overshoot, rise time, steady-state
+    error, H-infinity norm, mu peak or stability margin, and the claim presupposes
+    one. Every such claim of that loop gets this status with the same evidence
+    (:func:`unstable_evidence`).
+
+One rule per kind of evidence:
+
+*a number*
+    the rules above.
+*an interval* ``[lower, upper]`` (a robstab margin: certified lower end,
+    substitution-confirmed upper end; a mu bracket)
+    the status every value of the interval would get, when it is the same for all of
+    them (the published value lies outside it, or the whole interval lies on one
+    side of the rule's threshold, or inside the printed rounding); otherwise
+    ``not-determinable`` with both ends (:func:`compare` with ``bracket``).
+*an unstable loop*
+    ``contradicted``, as above.
+*undefined*
+    ``not-determinable``.
+
+The rule lives in this module (``replication/claims/compare.py``); the claims
+table applies it to every row (:mod:`replication.claims.evaluate`).
 """
 
 import math
@@ -35,6 +59,17 @@ def status_rank(status):
     return STATUSES.index(status) if status in STATUSES else len(STATUSES)
 #: Value a stage reports for a quantity that its reading leaves undefined.
 UNDEFINED = "undefined"
+#: Value a stage reports for a quantity of a closed loop that is not stable (a step-response metric, a norm,
+#: a mu peak, a margin): no finite value exists, and the claim that presupposes one is contradicted.
+#: (Distinct from the stability class "unstable" that category claims compare as a value.)
+UNSTABLE = "unstable loop"
+
+
+def unstable_evidence(max_real_pole, loop="the closed loop", cls="unstable"):
+    """The one evidence text of every quantity of a loop that is not stable: ``"unstable, max Re p = 1.52
+    (...)"``; ``cls="marginal"`` for poles on the imaginary axis (no step response settles either)."""
+    what = "unstable" if cls == "unstable" else "not stable (poles on the imaginary axis)"
+    return f"{what}, max Re p = {max_real_pole:.3g} ({loop})"
 DEFAULT_REL_TOL = 0.02
 _TRUE = {"true", "holds", "yes", "1"}
 _FALSE = {"false", "fails", "no", "0"}
@@ -92,7 +127,7 @@ def _fmt(value, decimals):
     return f"{value:.{decimals + 2}f}"
 
 
-def compare(published, replicated, rule, rel_tol=DEFAULT_REL_TOL, available=True, stage=None):
+def compare(published, replicated, rule, rel_tol=DEFAULT_REL_TOL, available=True, stage=None, bracket=None):
     """Status of a replicated value against a published one.
 
     Parameters
@@ -109,6 +144,10 @@ def compare(published, replicated, rule, rel_tol=DEFAULT_REL_TOL, available=True
         Whether the stage that computes the value exists.
     stage : str, optional
         Name of that stage, for the reason of a ``pending`` status.
+    bracket : (float, float), optional
+        The value is known only to lie in [lower, upper] (``upper`` may be inf): the status is the one
+        every value of the interval gets, or ``not-determinable`` when they differ (numeric rules only;
+        ``replicated`` is then ignored but for the ``pending`` check).
 
     Returns
     -------
@@ -128,6 +167,9 @@ def compare(published, replicated, rule, rel_tol=DEFAULT_REL_TOL, available=True
         return Comparison("not-determinable", shown, reason="the paper does not give this value")
     if isinstance(replicated, str) and replicated == UNDEFINED:
         return Comparison("not-determinable", UNDEFINED, reason="undefined under this reading (see evidence)")
+    if isinstance(replicated, str) and replicated == UNSTABLE:
+        return Comparison("contradicted", "unstable", reason="the closed loop is unstable: the quantity has no finite "
+                          "value, and the claim presupposes one (see evidence)")
     if not available or replicated is None or (isinstance(replicated, float) and math.isnan(replicated)):
         where = f"stage {stage!r}" if stage else "its stage"
         return Comparison("pending", shown, reason=f"{where} has not computed it yet")
@@ -141,6 +183,8 @@ def compare(published, replicated, rule, rel_tol=DEFAULT_REL_TOL, available=True
         return Comparison("reproduced" if ok else "contradicted", "holds" if ok else "fails",
                           reason="the statement is computed " + ("true" if ok else "false"))
 
+    if bracket is not None and rule in NUMERIC:
+        return _compare_bracket(published, bracket, rule, rel_tol)
     pub = parse_number(published)
     rep = float(replicated)
     abs_err = rep - pub
@@ -165,6 +209,49 @@ def compare(published, replicated, rule, rel_tol=DEFAULT_REL_TOL, available=True
                           f"differs by {100 * rel_err:+.2f} %, within {100 * rel_tol:g} %")
     return Comparison("discrepant", shown, abs_err, rel_err,
                       f"differs by {100 * rel_err:+.2f} %, outside {100 * rel_tol:g} %")
+
+
+NUMERIC = ("digits", "at_most", "below")
+
+
+def fmt_bracket(lower, upper):
+    """An interval as shown: ``"[0.0028, 1.336]"``."""
+    return f"[{lower:.4g}, {upper:.4g}]" if math.isfinite(upper) else f"[{lower:.4g}, unbounded)"
+
+
+def _compare_bracket(published, bracket, rule, rel_tol):
+    """Status of a value known only to lie in ``bracket`` (see :func:`compare`)."""
+    lo, hi = (float(b) for b in bracket)
+    if not (lo <= hi) or math.isnan(lo):
+        raise ValueError(f"bracket: expected lower <= upper, got [{lo!r}, {hi!r}]")
+    shown = fmt_bracket(lo, hi)
+    pub = parse_number(published)
+    if rule in ("at_most", "below"):
+        sign = "<=" if rule == "at_most" else "<"
+        holds = (lambda x: x <= pub) if rule == "at_most" else (lambda x: x < pub)
+        if holds(hi):
+            return Comparison("reproduced", shown, reason=f"every value in {shown} is {sign} {published}")
+        if not holds(lo):
+            return Comparison("contradicted", shown, reason=f"no value in {shown} is {sign} {published}")
+        return Comparison("not-determinable", shown, reason=f"the interval {shown} straddles {published}: "
+                          f"some of its values are {sign} {published}, others not")
+    ends = [compare(published, x, rule, rel_tol) for x in (lo, hi)]
+    same_side = (lo - pub) * (hi - pub) > 0 or lo == hi
+    if ends[0].status == ends[1].status and (ends[0].status == "reproduced" or same_side) and math.isfinite(hi):
+        st = ends[0].status
+        if st == "reproduced":
+            why = f"every value in {shown} rounds to the printed {published}"
+        elif st == "close":
+            why = f"every value in {shown} is within {100 * rel_tol:g} % of {published}"
+        else:
+            why = (f"every value in {shown} differs from {published} by more than {100 * rel_tol:g} % "
+                   f"(by {100 * (ends[0].rel_error if abs(ends[0].rel_error) < abs(ends[1].rel_error) else ends[1].rel_error):+.2f} % at the nearest end)")
+        return Comparison(st, shown, reason=why)
+    if not math.isfinite(hi) and ends[0].status == "discrepant" and lo > pub:
+        return Comparison("discrepant", shown, reason=f"every value in {shown} exceeds {published} by more "
+                          f"than {100 * rel_tol:g} %")
+    return Comparison("not-determinable", shown, reason=f"the interval {shown} straddles a status boundary "
+                      f"(its ends are {ends[0].status} and {ends[1].status} against {published})")
 
 
 def decision_margin(published, replicated, rule, rel_tol=DEFAULT_REL_TOL):

@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from .compare import DEFAULT_REL_TOL, UNDEFINED, compare, decision_margin
+from .compare import DEFAULT_REL_TOL, UNDEFINED, UNSTABLE, compare, decision_margin
 from .readings import ALL_AXES, ANY, label, literal_mask
 
 CLAIM_COLUMNS = ("id", "location", "quantity", "reading", "published", "replicated", "unit",
@@ -24,7 +24,7 @@ CLAIM_COLUMNS = ("id", "location", "quantity", "reading", "published", "replicat
 DEFAULT_ACCURACY = 1e-9
 
 
-def fragility(entry, value, status, quantity_row, rel_tol):
+def fragility(entry, value, status, quantity_row, rel_tol, bracket=None):
     """(margin, accuracy, fragile) of one claim row.
 
     ``margin`` is the relative distance from the status boundary: computed from the value for the numeric
@@ -32,10 +32,14 @@ def fragility(entry, value, status, quantity_row, rel_tol):
     and categories; ``accuracy`` is the stage's stated relative accuracy of the method. The row is fragile
     when both are known and margin <= accuracy: rounding within the method's accuracy could change its
     status (:data:`DEFAULT_ACCURACY` when the stage states none but the margin is known). Rows that are not
-    determinable or pending have no margin."""
+    determinable or pending have no margin; a row decided by an interval ``bracket`` has the margin of its
+    nearer end."""
     if status in ("not-determinable", "pending"):
         return math.nan, math.nan, False
-    m = decision_margin(entry.published, value, entry.rule, rel_tol)
+    if bracket is not None:
+        m = min(decision_margin(entry.published, float(b), entry.rule, rel_tol) for b in bracket)
+    else:
+        m = decision_margin(entry.published, value, entry.rule, rel_tol)
     if math.isnan(m):
         m = _num(quantity_row.get("margin", math.nan))
     acc = _num(quantity_row.get("accuracy", math.nan))
@@ -60,9 +64,15 @@ def _num(x):
     return x
 
 
+def _bracket(row):
+    """(lower, upper) of a quantity row known only as an interval, else None."""
+    lo, hi = _num(row.get("lower", math.nan)), _num(row.get("upper", math.nan))
+    return None if math.isnan(lo) or math.isnan(hi) else (lo, hi)
+
+
 def _replicated_value(row, rule):
-    if row["text"] == UNDEFINED:
-        return UNDEFINED
+    if row["text"] in (UNDEFINED, UNSTABLE):
+        return row["text"]
     if rule in ("digits", "at_most", "below"):
         v = row["value"]
         if isinstance(v, float) and math.isnan(v):
@@ -150,15 +160,17 @@ def evaluate_claims(registry, quantities, rel_tol=DEFAULT_REL_TOL):
                              f"{e.replicated['quantity']!r} with index {index}")
         for _, q in sel.iterrows():
             reading = {a: str(q[a]) for a in ALL_AXES}
+            br = _bracket(q) if e.published is not None and e.rule in ("digits", "at_most", "below") else None
             value = _replicated_value(q, e.rule) if e.published is not None else (
                 q["value"] if q["text"] == "" else q["text"])
+            br = None if isinstance(value, str) else br
             if e.published is None:
                 c = compare(None, value, e.rule, tol)
                 c = type(c)(c.status, f"{value:g}" if isinstance(value, float) else str(value),
                             reason="the paper does not give this value; shown is the project's choice")
             else:
-                c = compare(e.published, value, e.rule, tol)
-            rows.append(_row(e, reading, c, q["evidence"], fragility(e, value, c.status, q, tol)))
+                c = compare(e.published, value, e.rule, tol, bracket=br)
+            rows.append(_row(e, reading, c, q["evidence"], fragility(e, value, c.status, q, tol, br)))
     return pd.DataFrame(rows, columns=list(CLAIM_COLUMNS))
 
 

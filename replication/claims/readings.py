@@ -116,8 +116,9 @@ AXES = {
                        "every pair of modes: no diag(beta) + 1 eta^T split; numerically the printed eta_i happen "
                        "to equal its couplings c_i), so Fig. 7's beta/eta perturbation is not determinable on "
                        "it. Its modal loop sees q only (theta eliminated, as Eq. 19 does for the printed arm)"},
-        "the physical- and modal-loop rows of stability, mu, time responses and the PID; the literal loop is "
-        "Eq. 41 itself and has no arm model"),
+        "the physical- and modal-loop rows of stability, mu, time responses and the PID (the literal loop is "
+        "Eq. 41 itself and has no arm model), and the modal stage's omega-bar_i rows (Eqs. 35-36): the printed "
+        "model's Eq. 10 under arm_model = printed, the consistent arm's clamped frequencies under consistent"),
     "controller_order": Axis(
         "controller_order", "Eq. 40 is called second order and Eq. 44 third order, but their residue "
         "matrices have rank 2 (nearly rank 1); the printed coefficients are rounded to two decimals.",
@@ -149,7 +150,12 @@ AXES = {
                      "is unstable with Eq. 40', RP a mixed mu with the performance block full complex (at least NP); "
                      "undetermined where the bounds straddle 1 and are not resolved. The "
                      "consistent arm has no beta, eta: not determinable there"},
-        "RS, RP and the all-achieved claim of Fig. 10, the margin of Sec. 4.3 and Fig. 7's claim"),
+        "RS, RP and the all-achieved claim of Fig. 10, the margin of Sec. 4.3 and Fig. 7's claim. The margin of "
+        "Sec. 4.3 ('the uncertainty may increase by a factor of 1/0.2 = 5') has one definition under both: "
+        "1 / mu_Delta(N_11), the RS quantity of Eq. 25 (N_11 = W_m T_1 of Eq. 28 under the cover, for each "
+        "delta_structure; the parameter box under real_box, robstab's margin as an interval [certified, "
+        "confirmed]); the printed ||W_m T||_inf = 0.2 is compared as printed, with T = I - S the output-side "
+        "complementary sensitivity of Sec. 3's stacked N"),
     "uncertainty_weight": Axis(
         "uncertainty_weight", "Eq. 38 is said to bound the relative errors of the 64 plants (Fig. 6); it does not "
         "(see eq38.bounds). Does our own synthesis change with a weight that does?",
@@ -157,6 +163,19 @@ AXES = {
                                                "(sigma-bar form, finite grid points only)"},
         "our own mu-synthesis and its reductions"),
 }
+
+#: Axes that vary the model beyond anything the paper says (a damping other than its zeta = 0, the consistent
+#: arm instead of Eqs. 1-17, the real box instead of the W_m disc, a fitted weight instead of Eq. 38); every other
+#: axis reads one of the paper's own ambiguities. A claim reproduced only under a variation is reported as such.
+MODEL_VARIATIONS = ("damping", "arm_model", "uncertainty_model", "uncertainty_weight")
+
+
+def axis_kind(axis):
+    """``"variation"`` for an axis of :data:`MODEL_VARIATIONS`, else ``"ambiguity"`` (a reading of the paper)."""
+    if axis not in AXES:
+        raise ValueError(f"axis: expected one of {list(AXES)}, got {axis!r}")
+    return "variation" if axis in MODEL_VARIATIONS else "ambiguity"
+
 
 MODAL_AXES = ("lambdas", "normalisation", "beam_data", "payload_term")
 PLANT_AXES = ("plant_parameters",) + MODAL_AXES + ("damping",)

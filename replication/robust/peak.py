@@ -53,7 +53,7 @@ class MuPeak:
     def describe(self, what="mu upper bound"):
         """One-clause evidence text, e.g. ``"mu upper bound 1.234 at 5.678 rad/s (refined to 1e-6)"``."""
         where = "omega = 0" if self.frequency == 0 else (
-            "omega -> inf" if np.isinf(self.frequency) else f"{self.frequency:.7g} rad/s")
+            "omega -> infinity" if np.isinf(self.frequency) else f"{self.frequency:.7g} rad/s")
         lo = "" if np.isnan(self.lower) else f", lower bound there {self.lower:.6g}"
         return f"{what} {self.upper:.6g} at {where} (refined peak search{lo})"
 

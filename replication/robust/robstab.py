@@ -430,7 +430,7 @@ def robstab(usys, omega=None, *, search_limit=10.0, rtol=1e-6, n_starts=2, n_ver
         raise RuntimeError(f"robstab: a perturbation of size {upper:.6g} (confirmed by substitution) lies inside "
                            f"the certified margin {lower:.6g}; this is a bug")
     lower = min(lower, upper)
-    where = "omega = 0" if peak_w == 0 else ("omega -> inf" if np.isinf(peak_w) else f"{peak_w:.6g} rad/s")
+    where = "omega = 0" if peak_w == 0 else ("omega -> infinity" if np.isinf(peak_w) else f"{peak_w:.6g} rad/s")
     reps = ", ".join(f"{n} x{kk}" for n, kk in blocks)
     if np.isfinite(upper) and np.isinf(crit):
         pert = ", ".join(f"{n} = {v:.6g}" for n, v in destab.items())

@@ -8,6 +8,7 @@ import pandas as pd
 from ..analysis.frequency import (closed_loop_frequency_data, mu_grid, n_matrix, n_system, subsystem,
                                   weight_limit, weighted_sensitivities)
 from ..analysis.loops import closed_loop_poles
+from ..claims.compare import UNSTABLE, unstable_evidence
 from ..claims.readings import axis_values, is_literal
 from ..robust import hinfnorm, mussv, stability_class
 from ..robust.peak import mu_peak
@@ -43,7 +44,7 @@ def _sig(A):
 
 
 def _where(f):
-    return "omega = 0" if f == 0 else ("omega -> inf" if not np.isfinite(f) else f"omega = {f:.7g} rad/s")
+    return "omega = 0" if f == 0 else ("omega -> infinity" if not np.isfinite(f) else f"omega = {f:.7g} rad/s")
 
 
 def norm_evidence(value, freq, what):
@@ -82,6 +83,21 @@ def exact_peaks(Gl, K, Wm, Wp, Wu, omega, blk, n12_options, lower=True, norms=No
                               lower=lower)
                  for n12, N in systems.items()}
     return out
+
+
+def margin_row(rs, reading, ds, wmv, wmf):
+    """The stability margin of Sec. 4.3 under the cover: 1 / mu_Delta(N_11), N_11 = W_m T_1 of Eq. 28 (the RS
+    quantity of Eq. 25, the same computation as ``rs_peak``), as the interval [1 / upper, 1 / lower] of the
+    refined mu peak (one point for a full Delta, where mu is sigma-bar). One definition for every reading:
+    under ``uncertainty_model: real_box`` it is robstab's margin of the same loop (stage ``realbox``)."""
+    lo_mu = rs.lower if np.isfinite(rs.lower) and rs.lower > 0 else np.nan
+    hi = 1.0 / lo_mu if np.isfinite(lo_mu) else np.inf
+    bracket = (1.0 / rs.upper, max(hi, 1.0 / rs.upper))
+    return quantity_row("rs_margin", 1.0 / rs.upper, reading, evidence=(
+        f"1 / mu_Delta(N_11) with N_11 = W_m T_1 (Eqs. 25, 28; {ds} Delta): "
+        + rs.describe("mu upper bound") + f"; for comparison, the output-side ||W_m T||_inf of Sec. 3's "
+        f"stacked N is {wmv:.6g} at {_where(wmf)}, 1 / it = {1 / wmv:.4g}"), accuracy=PEAK_ACCURACY,
+        bracket=bracket if np.isfinite(lo_mu) and rs.lower < rs.upper * (1 - PEAK_ACCURACY) else None)
 
 
 def controller_peaks(name, K, Gl, Wm, Wp, Wu, config, r):
@@ -126,6 +142,9 @@ def compute(config, parameters, coefficients, registry=None, ours=None):
     limit_ev = (f"S + T = I gives max(|W_p S|, |W_m T|) >= |W_p||W_m|/(|W_p|+|W_m|) for any controller; "
                 f"this exceeds 1 on {band_txt} (it is {lim0:.3g} at omega = 0 and {lim[k01]:.3g} at 0.01 rad/s)")
     rows.append(quantity_row("np_rs_jointly_possible", not bands, evidence=limit_ev))
+    rows.append(quantity_row("weight_limit_at_0", lim0, evidence=(
+        "|W_p(0)| |W_m(0)| / (|W_p(0)| + |W_m(0)|): the least max(|W_p S|, |W_m T|) any controller can have at "
+        "omega = 0 (S + T = I)")))
     limit_table = pd.DataFrame({"omega": wl, "lower_bound": lim})
     cover = "cover" in rd["uncertainty_model"]
     for case in loop_cases(config, parameters, coefficients, registry):
@@ -136,18 +155,18 @@ def compute(config, parameters, coefficients, registry=None, ours=None):
         pcl = closed_loop_poles(Gl, Kh)
         ns = stability_class(pcl)
         if ns != "stable":
-            ev = f"not nominally stable ({ns}, max Re of the closed loop = {pcl.real.max():.3g}): Eqs. 24-26 fail"
+            ev = unstable_evidence(pcl.real.max(), "closed loop with Eq. 44; not nominally stable: Eqs. 24-26 fail", ns)
             for q in ("np_peak", "wmt_peak", "ks_peak"):
-                rows.append(quantity_row(q, np.inf, r, evidence=ev))
+                rows.append(quantity_row(q, UNSTABLE, r, evidence=ev))
             if not cover:
                 continue
-            rows.append(quantity_row("rs_margin", 0.0, rc, evidence=ev))
             for ds in rd["delta_structure"]:
-                rows.append(quantity_row("rs_peak", np.inf, {**rc, "delta_structure": ds}, evidence=ev))
+                rows.append(quantity_row("rs_margin", UNSTABLE, {**rc, "delta_structure": ds}, evidence=ev))
+                rows.append(quantity_row("rs_peak", UNSTABLE, {**rc, "delta_structure": ds}, evidence=ev))
                 for n12 in rd["n12"]:
                     rr = {**rc, "delta_structure": ds, "n12": n12}
-                    rows.append(quantity_row("rp_peak", np.inf, rr, evidence=ev))
-                    rows.append(quantity_row("all_achieved", False, rr, evidence=ev))
+                    rows.append(quantity_row("rp_peak", UNSTABLE, rr, evidence=ev))
+                    rows.append(quantity_row("all_achieved", UNSTABLE, rr, evidence=ev))
             continue
         omega = mu_grid(config, pcl)
         is_base = is_literal(r, rd)
@@ -161,13 +180,12 @@ def compute(config, parameters, coefficients, registry=None, ours=None):
         rows.append(quantity_row("ks_peak", ksv, r, evidence=norm_evidence(ksv, ksf, "||K-hat S||_inf"),
                                  accuracy=NORM_ACCURACY))
         cover_rows = rows if cover else []       # the curves are computed either way
-        cover_rows.append(quantity_row("rs_margin", 1.0 / wmv, rc, evidence=(
-            f"1 / ||W_m T||_inf; {norm_evidence(wmv, wmf, '||W_m T||_inf')}"), accuracy=NORM_ACCURACY))
         for ds in rd["delta_structure"]:
             pk = exact_peaks(Gl, Kh, Wm, Wp, Wu, omega, DELTA_BLK[ds], list(rd["n12"]), norms=norms)
             rs = pk["rs"]
             cover_rows.append(quantity_row("rs_peak", rs.upper, {**rc, "delta_structure": ds}, evidence=(
                 rs.describe(f"mu of N_11 = W_m T_1 ({ds} Delta): upper bound")), accuracy=PEAK_ACCURACY))
+            cover_rows.append(margin_row(rs, {**rc, "delta_structure": ds}, ds, wmv, wmf))
             for n12 in rd["n12"]:
                 rp = pk["rp"][n12]
                 rr = {**rc, "delta_structure": ds, "n12": n12}

@@ -13,8 +13,11 @@ Each value is certified or not determined:
 - ``rs_peak`` = 1 / margin: the mixed-mu upper bound (certified) when it is below 1; the
   reciprocal of a substitution-confirmed destabilising perturbation (a certified lower bound of
   the real mu) when that is at most 1; undefined when the bounds straddle 1.
-- ``rs_margin``: the margin's certified lower end when the bounds agree to 1 %, else undefined
-  with both ends in the evidence (the claim is a printed value, 5).
+- ``rs_margin``: robstab's margin as the interval [certified lower end, confirmed upper end]
+  (columns ``lower``, ``upper``): the claim (a printed value, 5) is decided by the interval
+  (:func:`replication.claims.compare.compare`, ``bracket``): whenever 5 lies outside it.
+- a loop that is not stable at the centre of the box: every quantity is
+  :data:`replication.claims.compare.UNSTABLE` with the same evidence.
 - ``rp_peak``: the robust-performance mu (the box and a full complex performance block on
   W_p S) is at least NP = ||W_p S||_inf and at least the RS mu; a certified value >= 1 from either
   is reported as such, else the mixed-mu upper bound of the performance problem.
@@ -29,7 +32,7 @@ import pandas as pd
 from ..analysis.frequency import weighted_sensitivities
 from ..analysis.interconnection import diagonal_weight
 from ..analysis.uncertain_loops import closed_loop, uncertain_loop
-from ..claims.compare import UNDEFINED
+from ..claims.compare import UNDEFINED, UNSTABLE, unstable_evidence
 from ..robust import hinfnorm
 from ..robust.boxsplit import certify_box
 from ..robust.lti import stability_class
@@ -59,7 +62,7 @@ def rs_value(res, cert=None):
     :class:`replication.robust.boxsplit.BoxCertificate` of the unit box (see the module docstring)."""
     lo, hi = res.margin
     if hi == 0:
-        return np.inf, res.report
+        return UNSTABLE, centre_unstable(res)
     if isinstance(cert, UnstableInside):
         pert = ", ".join(f"{k} = {v:.6g}" for k, v in cert.values.items())
         return 1.0 / cert.size, (f"real mu >= {1 / cert.size:.4g}: branch and bound found an unstable plant inside "
@@ -97,8 +100,9 @@ def split_box(U, res, omega, rb):
     if int(rb["max_boxes"]) <= 0:
         return NotAttempted("realbox.max_boxes is 0")
     if res.mu_upper > float(rb["split_max_mu"]):
-        return NotAttempted(f"the whole box's mixed-mu bound {res.mu_upper:.4g} exceeds realbox.split_max_mu = "
-                            f"{float(rb['split_max_mu']):g}")
+        return NotAttempted(f"the whole box's mixed-mu bound {res.mu_upper:.4g} exceeds "
+                            f"{float(rb['split_max_mu']):g}, the largest bound the configuration lets the box be "
+                            "split from (config realbox: split_max_mu)")
     cert = certify_box(U, 1.0, omega=omega, max_boxes=int(rb["max_boxes"]))
     if cert.unstable_centre is not None:
         names = [n for n, _ in U.blocks]
@@ -131,14 +135,19 @@ def split_text(cert):
     return f"not certified in {cert.boxes} sub-boxes (worst bound {cert.worst:.4g})"
 
 
+def centre_unstable(res):
+    """The evidence of a loop that is unstable at the centre of the box (:func:`unstable_evidence`)."""
+    return unstable_evidence(res.max_real_pole, "at the centre of the box; the robust-stability margin is 0")
+
+
 def margin_value(res):
-    """(rs_margin, evidence): the certified margin when its bounds agree to 1 %, else undefined."""
+    """(rs_margin, evidence, bracket): the certified lower end and the interval [lower, upper] of the margin
+    (upper inf when no destabilising point was found within the search limit), :data:`UNSTABLE` when the
+    centre is unstable."""
     lo, hi = res.margin
     if hi == 0:
-        return 0.0, res.report
-    if np.isfinite(hi) and hi <= lo * 1.01:
-        return lo, f"certified to 1 % ({_ends(res)}). " + res.report
-    return UNDEFINED, f"not determinable: {_ends(res)}, wider than 1 %. " + res.report
+        return UNSTABLE, centre_unstable(res), None
+    return lo, f"{_ends(res)} (lower end certified, upper end confirmed by substitution). " + res.report, (lo, hi)
 
 
 def rp_value(Gu, K, Wp, np_value, rs_res, omega, n_starts):
@@ -210,11 +219,14 @@ def compute(config, parameters, coefficients, registry=None):
         margins[row_of["eq44"]]["box_split"] = split_text(cert)
         rs, rs_ev = rs_value(r44, cert)
         rows.append(quantity_row("rs_peak", rs, r, evidence=rs_ev))
-        mg, mg_ev = margin_value(r44)
-        rows.append(quantity_row("rs_margin", mg, r, evidence=mg_ev))
-        npv = np.inf if r44.margin[1] == 0 else hinfnorm(weighted_sensitivities(case.plant, Ks["eq44"], Wm, Wp)["WpS"])[0]
-        rp, rp_ev = (np.inf, r44.report) if r44.margin[1] == 0 else rp_value(Gu, Ks["eq44"], Wp, npv, r44, omega,
-                                                                              rb["n_starts"])
+        mg, mg_ev, mg_br = margin_value(r44)
+        rows.append(quantity_row("rs_margin", mg, r, evidence=mg_ev, bracket=mg_br))
+        if r44.margin[1] == 0:
+            rows.append(quantity_row("rp_peak", UNSTABLE, r, evidence=centre_unstable(r44)))
+            rows.append(quantity_row("all_achieved", UNSTABLE, r, evidence=centre_unstable(r44)))
+            continue
+        npv = hinfnorm(weighted_sensitivities(case.plant, Ks["eq44"], Wm, Wp)["WpS"])[0]
+        rp, rp_ev = rp_value(Gu, Ks["eq44"], Wp, npv, r44, omega, rb["n_starts"])
         rows.append(quantity_row("rp_peak", rp, r, evidence=rp_ev))
         vals = [npv, rs, rp]
         if any(v is UNDEFINED for v in vals) and not any(v is not UNDEFINED and v >= 1 for v in vals):

@@ -271,14 +271,15 @@ def verify(pr, design, K_loop, prob=None, omega=None, order_note=""):
     resp += [{"design": design, "plant": "nominal", "stable": bool(stable), "t": a, "theta": b, "y_tip": c, "tau": d}
              for a, b, c, d in zip(pr.t, theta, tip, tau)]
     for q, v, u in (("overshoot", m.overshoot, "%"), ("rise_time", m.rise_time, "s"),
-                    ("ss_error", m.ss_error, "rad"), ("peak_torque", peak, "N m"),
+                    ("ss_error", np.rad2deg(m.ss_error), "deg"), ("peak_torque", peak, "N m"),
                     ("peak_tip", float(np.max(np.abs(tip))), "m")):
         rows.append(_row(design, q, v, u, "nominal three-mode arm, 35 deg step"))
     rows.append(_row(design, "spec_met", _spec_met(m, pr), "",
                      f"overshoot <= {pr.spec['overshoot']:g} %, rise time <= {pr.spec['rise_time']:g} s, "
                      f"|e_ss| <= {pr.spec['ss_error_fraction']:g} theta_d"))
     rows.append(_row(design, "within_budget", bool(peak <= pr.rd["torque_budget"]), "",
-                     f"peak |tau| {peak:.4g} N m (fine grid) against {pr.rd['torque_budget']:g} N m"))
+                     (f"peak |tau| {peak:.4g} N m (fine grid) against {pr.rd['torque_budget']:g} N m" if stable else
+                      f"the nominal closed loop is unstable: the torque diverges (budget {pr.rd['torque_budget']:g} N m)")))
     worst = stable_worst = None
     n_unstable = 0
     corners = list(_corners())
@@ -364,7 +365,7 @@ def compute(config, registry=None):
     k, kf = int(np.argmax(lim)), int(np.argmax(lim_fit))
     M, wb, A = template_parameters(pr.Wp)
     rows.append(_row("weights", "W_p", float(wb), "rad/s", f"Eq. 39: M = {M:.4g}, omega_B = {wb:.4g} rad/s, "
-                     f"A = {A:.3g}; |W_p(j inf)| = 1/M = {1 / M:.4g} bounds NP from below for every proper "
+                     f"A = {A:.3g}; |W_p(j infinity)| = 1/M = {1 / M:.4g} bounds NP from below for every proper "
                      "controller (S -> 1)"))
     rows.append(_row("weights", "W_u", float(pr.rd["W_u"]), "1/(N m)", "configured (redesign.W_u)"))
     rows.append(_row("weights", "compatibility_limit", float(lim[k]), "",
@@ -404,14 +405,15 @@ def compute(config, registry=None):
                 if len(brows) > 1 else "no bisection (RP mu < 1 at the configured box, or redesign.n_bisect = 0)")
     tol = res.tol_perf
     rows.append(_row("bisection", "largest_box", largest, "box",
-                     f"largest box (relative half-width) at which DK-iteration reached RP mu < 1 - {tol:g} (NaN: "
-                     f"none); the smallest box not reached (RP mu > 1 + {tol:g}): {not_reached:.4g}; "
+                     f"largest box (relative half-width) at which DK-iteration reached RP mu < 1 - {tol:g} (empty "
+                     f"when none); the smallest box not reached (RP mu > 1 + {tol:g}): "
+                     f"{f'{not_reached:.4g}' if np.isfinite(not_reached) else 'none'}; "
                      + (f"undecided (RP mu {undecided[0]['rp_mu']:.4g}, within musyn's TolPerf {tol:g} of 1) at "
                         f"the box {undecided[0]['box']:.4g}, where the bisection stopped; " if undecided else "")
                      + searched))
     rows.append(_row("bisection", "undecided_box", undecided[0]["box"] if undecided else np.nan, "box",
                      f"box at which the RP mu of the DK design lies within musyn's TolPerf ({tol:g}) of 1, so that "
-                     "rounding could decide whether RP mu < 1 is reached (NaN: none)"))
+                     "rounding could decide whether RP mu < 1 is reached (empty when none)"))
     controllers = {}
     for name, p_, o_, r_, b in designs:
         red, pk = _reduce(pr, p_, o_, r_.K, r_.peak_mu)

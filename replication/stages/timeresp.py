@@ -10,7 +10,8 @@ import control
 import numpy as np
 import pandas as pd
 
-from ..claims.compare import UNDEFINED
+from ..claims.compare import UNDEFINED, UNSTABLE, unstable_evidence
+from ..robust.lti import stability_class
 from ..analysis.loops import closed_loop_poles
 from ..model.plant import plant_ss
 from ..claims.readings import is_literal
@@ -135,28 +136,38 @@ def compute(config, parameters, coefficients, registry=None):
         why = (f"closed loop with Eq. 44 is {'stable' if s_n else 'unstable'} (nominal) / "
                + (f"{'stable' if s_p else 'unstable'} (perturbed)" if Gpl is not None else "no perturbed plant")
                + f"; max Re nominal {closed_loop_poles(Gl, Ks['eq44']).real.max():.3g}")
-        ess_n = why + ("; " + ss_error_evidence(m_n, theta_d, tc_n, tr["horizon"]) if m_n.bounded else "")
-        rows.append(quantity_row("overshoot_nominal", m_n.overshoot, r, evidence=why))
-        rows.append(quantity_row("rise_time_nominal", m_n.rise_time, r, evidence=why,
-                                 accuracy=grid_accuracy(t, m_n.rise_time)))
-        rows.append(quantity_row("ss_error_nominal", np.rad2deg(m_n.ss_error) if m_n.bounded else np.inf, r,
-                                 evidence=ess_n))
-        rows.append(quantity_row("settling_time_nominal", m_n.settling_time, r, evidence=why))
-        peak_n = float(np.max(np.abs(tau_n))) if s_n else np.inf
-        rows.append(quantity_row("peak_torque_nominal", peak_n, r, evidence=why))
         spec_txt = (f"spec: overshoot <= {sp['overshoot']:g} %, rise <= {sp['rise_time']:g} s, "
                     f"|e_ss| <= {100 * sp['ss_error_fraction']:g} % of theta_d (e_ss from the exact final value of a "
                     "stable loop); ")
-        rows.append(quantity_row("spec_met_nominal", spec_met(m_n, theta_d, sp), r, evidence=spec_txt + ess_n))
+        peak_n = float(np.max(np.abs(tau_n))) if s_n else np.inf
+        if s_n:
+            ess_n = why + "; " + ss_error_evidence(m_n, theta_d, tc_n, tr["horizon"])
+            rows.append(quantity_row("overshoot_nominal", m_n.overshoot, r, evidence=why))
+            rows.append(quantity_row("rise_time_nominal", m_n.rise_time, r, evidence=why,
+                                     accuracy=grid_accuracy(t, m_n.rise_time)))
+            rows.append(quantity_row("ss_error_nominal", np.rad2deg(m_n.ss_error), r, evidence=ess_n))
+            rows.append(quantity_row("settling_time_nominal", m_n.settling_time, r, evidence=why))
+            rows.append(quantity_row("peak_torque_nominal", peak_n, r, evidence=why))
+            rows.append(quantity_row("spec_met_nominal", spec_met(m_n, theta_d, sp), r, evidence=spec_txt + ess_n))
+            rows.append(quantity_row("tip_vibration_suppressed", bool(decays(t, tip_n)), r, evidence=why))
+        else:
+            # one rule for an unstable loop: no overshoot, rise time, error, torque or spec; the same evidence
+            p_n = closed_loop_poles(Gl, Ks["eq44"])
+            ev_u = unstable_evidence(p_n.real.max(), "nominal closed loop with Eq. 44", stability_class(p_n))
+            for q in ("overshoot_nominal", "rise_time_nominal", "ss_error_nominal", "settling_time_nominal",
+                      "peak_torque_nominal", "spec_met_nominal", "tip_vibration_suppressed"):
+                rows.append(quantity_row(q, UNSTABLE, r, evidence=ev_u))
         if Gpl is None:
             for q in ("spec_met_perturbed", "tip_perturbed_larger", "torque_perturbed_larger"):
                 rows.append(quantity_row(q, UNDEFINED, r, evidence=NO_PERTURBATION))
-        else:
-            ess_p = why + ("; perturbed: " + ss_error_evidence(m_p, theta_d, tc_p, tr["horizon"])
-                           if m_p.bounded else "")
+        elif s_p:
+            ess_p = why + "; perturbed: " + ss_error_evidence(m_p, theta_d, tc_p, tr["horizon"])
             rows.append(quantity_row("spec_met_perturbed", spec_met(m_p, theta_d, sp), r,
                                      evidence=spec_txt + ess_p))
-        rows.append(quantity_row("tip_vibration_suppressed", bool(s_n and decays(t, tip_n)), r, evidence=why))
+        else:
+            p_p = closed_loop_poles(Gpl, Ks["eq44"])
+            rows.append(quantity_row("spec_met_perturbed", UNSTABLE, r, evidence=unstable_evidence(
+                p_p.real.max(), "perturbed closed loop with Eq. 44", stability_class(p_p))))
         if Gpl is not None and s_n and s_p:
             rms_n, rms_p = np.sqrt(np.mean(tip_n ** 2)), np.sqrt(np.mean(tip_p ** 2))
             rows.append(quantity_row("tip_perturbed_larger", bool(rms_p > rms_n), r,
