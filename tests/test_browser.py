@@ -29,11 +29,26 @@ def test_report_in_chromium(fast_run):
     report = tmp / "report" / "index.html"
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
-        page = browser.new_page(viewport={"width": 1300, "height": 1000})
+        page = browser.new_page(viewport={"width": 1400, "height": 1000})
         errors = []
         page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
         page.on("pageerror", lambda e: errors.append(str(e)))
         page.goto(report.as_uri())
+        # the findings summary is the first screen: visible without scrolling, and every claim link resolves
+        box = page.locator("#summary").bounding_box()
+        assert box is not None and box["y"] + box["height"] <= 1000, box
+        assert page.locator("#summary .causes li").count() >= 1
+        links = page.eval_on_selector_all("#summary a[href^='#claim-']", "as => as.map(a => a.getAttribute('href'))")
+        assert links
+        for href in set(links):
+            assert page.locator(f"[id='{href[1:]}']").count() == 1, href
+        # no raw nan, inf, overflowed number or internal identifier in any table cell
+        cells = page.eval_on_selector_all("td, th", "cs => cs.map(c => c.innerText)")
+        raw = [c for c in cells if re.search(r"\b(nan|NaN|inf)\b|\de\+(1[3-9]|[2-9]\d)", c)]
+        assert raw == [], raw[:5]
+        ids = ("dk_box", "rs_mu_complex", "mc_spec_fraction", "realbox.split_max_mu", "np_achievable")
+        named = [c for c in cells if any(i in c for i in ids) or c.strip() == "W_a"]
+        assert named == [], named[:5]
         rows = page.locator("#claims-table tr.claim-row")
         counts = {k: int(v) for k, v in re.findall(r'data-count="([a-z-]+)">(\d+)<', page.content())}
         assert sum(counts.values()) == rows.count()

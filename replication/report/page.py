@@ -5,7 +5,6 @@ import base64
 import hashlib
 import re
 import datetime as _dt
-import html
 import importlib.metadata as _md
 import platform
 import subprocess
@@ -21,6 +20,8 @@ from ..claims.compare import STATUSES
 from ..claims.readings import AXES, ALL_AXES, ANY, baseline, literal_mask, option_text
 from ..claims.registry import load_figures, printed
 from ..manifests import read_verified
+from .causes import load_causes, summarize_causes
+from .readable import heading, html_table, label, labels, readable
 
 TEMPLATE_DIR = Path(__file__).with_name("templates")
 PACKAGES = ("numpy", "scipy", "control", "slycot", "matplotlib", "pandas", "jinja2", "snakemake")
@@ -100,16 +101,86 @@ def figure_claims(key, registry):
     return out
 
 
-def html_table(df, float_format="{:.4g}"):
-    """A DataFrame as an escaped HTML table (numbers shortened)."""
-    def fmt(v):
-        if isinstance(v, float):
-            return float_format.format(v)
-        return html.escape(str(v))
-    head = "".join(f"<th>{html.escape(str(c))}</th>" for c in df.columns)
-    body = "".join("<tr>" + "".join(f"<td>{fmt(v)}</td>" for v in row) + "</tr>"
-                   for row in df.itertuples(index=False))
-    return f"<table><tr>{head}</tr>{body}</table>"
+#: Which part of the paper a claim belongs to, by the stage that computes it (the headline counts).
+PARTS = {"model arithmetic": ("modal", "plants"),
+         "analysis": ("uncertainty", "controllers", "stability", "rootlocus", "mu", "realbox"),
+         "design and performance": ("synthesis", "timeresp", "pid", "montecarlo", "redesign")}
+
+
+def part_of(stage):
+    """The part of the paper (a key of :data:`PARTS`) of a claim computed by ``stage``."""
+    for part, stages in PARTS.items():
+        if stage in stages:
+            return part
+    raise ValueError(f"stage: expected one of {[s for v in PARTS.values() for s in v]}, got {stage!r}")
+
+
+def part_counts(registry, verdicts, literal=None):
+    """Status counts per part of the paper, under the literal reading and at each claim's best reading, with
+    the claims that share one computation.
+
+    Parameters
+    ----------
+    literal : pandas.DataFrame, optional
+        The claims' literal rows (:func:`replication.claims.evaluate.literal_rows`): claims of one part whose
+        literal evidence is the same text rest on one computation (or one reason, e.g. a loop without an
+        angle), and are listed as shared.
+
+    Returns
+    -------
+    list of dict
+        ``part``, ``counts`` and ``best`` (status -> n), ``n``, ``shared_groups`` (list of (claim ids, evidence)).
+    """
+    lit = dict(zip(verdicts["id"], verdicts["literal_status"]))
+    best = dict(zip(verdicts["id"], verdicts["best_status"])) if "best_status" in verdicts else lit
+    ev = {} if literal is None else dict(zip(literal["id"], literal["evidence"].astype(str)))
+    out = []
+    for part in PARTS:
+        entries = [e for e in registry if not e.is_input and e.stage and part_of(e.stage) == part]
+        counts, bests = {s: 0 for s in STATUSES}, {s: 0 for s in STATUSES}
+        for e in entries:
+            counts[lit.get(e.id, "pending")] += 1
+            bests[best.get(e.id, "pending")] += 1
+        by_ev = {}
+        for e in entries:
+            if ev.get(e.id, "").strip():
+                by_ev.setdefault(ev[e.id], []).append(e.id)
+        out.append({"part": part, "counts": counts, "best": bests, "n": len(entries),
+                    "shared_groups": [(ids, text) for text, ids in by_ev.items() if len(ids) > 1]})
+    return out
+
+
+def rescues(claims, verdicts, base):
+    """For each claim that is not reproduced under the literal reading but is under some reading: which kind
+    of reading rescues it.
+
+    ``ambiguity``: some reproduced row differs from the literal reading only in axes that read the paper's own
+    ambiguities; ``variation``: every reproduced row needs a model variation the paper does not make
+    (:data:`replication.claims.readings.MODEL_VARIATIONS`: damping, the consistent arm, the real box, a
+    fitted weight).
+
+    Returns
+    -------
+    list of dict
+        ``id``, ``kind`` (ambiguity or variation), ``reading`` (the first rescuing row's reading), ``axes``
+        (the axes it changes from the literal reading).
+    """
+    from ..claims.readings import axis_kind, axis_values
+    lit_opt = axis_values(base)
+    out = []
+    lit = dict(zip(verdicts["id"], verdicts["literal_status"]))
+    for cid, rows in claims[claims["status"] == "reproduced"].groupby("id", sort=False):
+        if lit.get(cid) == "reproduced":
+            continue
+        best = None
+        for _, r in rows.iterrows():
+            changed = [a for a in ALL_AXES if str(r[a]) not in (ANY, lit_opt[a])]
+            kind = "variation" if any(axis_kind(a) == "variation" for a in changed) else "ambiguity"
+            if best is None or (kind == "ambiguity" and best["kind"] == "variation"):
+                best = {"id": cid, "kind": kind, "reading": r["reading"], "axes": changed}
+        out.append(best)
+    order = {c: i for i, c in enumerate(verdicts["id"])}
+    return sorted(out, key=lambda d: order.get(d["id"], 0))
 
 
 def verdict(counts):
@@ -180,7 +251,7 @@ def findings(verdict_table, summary, figure_keys, claims=None):
             continue
         best = best_rows.get((v["id"], v["best_reading"]), c)
         row = {**v, "quantity": c["quantity"], "published": c["published"], "evidence": best["evidence"],
-               "replicated": best["replicated"], "figures": figure_keys.get(v["id"], []),
+               "replicated": with_unit(best["replicated"], c.get("unit", "-")), "figures": figure_keys.get(v["id"], []),
                "flipped_by": v["flipped_by"] if isinstance(v["flipped_by"], str) else ""}
         if v["best_status"] in FAILING:
             out["fail_everywhere"].append(row)
@@ -211,6 +282,10 @@ REDESIGN_QUANTITIES = ("design_box", "order", "nominal_stability", "rp_mu", "np_
 def redesign_context(summary, bisection, controller):
     """The report's section on the redesign stage: HTML tables and the controllers' orders and poles.
 
+    Every row of ``summary`` is shown: the designs side by side (a design whose nominal closed loop is not
+    stable reads "unstable" for its step metrics, never a diverging number), and every row with its value,
+    unit and evidence below.
+
     Parameters
     ----------
     summary, bisection : pandas.DataFrame
@@ -221,27 +296,106 @@ def redesign_context(summary, bisection, controller):
     designs = list(dict.fromkeys(summary["design"]))
     cmp = summary[summary["quantity"].isin(REDESIGN_QUANTITIES)].copy()
     text = cmp["text"].fillna("").astype(str)
-    cmp["shown"] = [t if t else f"{v:.4g}" for t, v in zip(text, cmp["value"])]
+    stab = {d: str(t) for d, q, t in zip(summary["design"], summary["quantity"], summary["text"].fillna(""))
+            if q == "nominal_stability"}
+    step_metrics = ("overshoot", "rise_time", "ss_error", "peak_torque", "peak_tip")
+
+    def shown(d, q, t, v):
+        if t:
+            return readable(t)
+        if q in step_metrics and stab.get(d, "stable") != "stable":
+            return "unstable"
+        return readable(v)
+    cmp["shown"] = [shown(d, q, t, v) for d, q, t, v in zip(cmp["design"], cmp["quantity"], text, cmp["value"])]
     wide = cmp.pivot_table(index="quantity", columns="design", values="shown", aggfunc="first")
     wide = wide.reindex([q for q in REDESIGN_QUANTITIES if q in wide.index])
-    wide = wide[[d for d in designs if d in wide.columns]].reset_index()
-    notes = summary[summary["quantity"].isin(("order", "rp_mu", "rs_margin_lower", "mc_stable_fraction",
-                                               "compatibility_limit", "W_a", "W_p", "W_u", "largest_box"))]
+    wide = wide[[d for d in designs if d in wide.columns]]
+    wide.index = [heading(q) for q in wide.index]
+    wide = wide.reset_index().rename(columns={"index": "quantity"}).fillna("—")
     ctrl = []
     for name, rec in controller["controllers"].items():
         A = np.asarray(rec["A"], dtype=float).reshape(len(rec["A"]), -1) if rec["A"] else np.zeros((0, 0))
         poles = np.linalg.eigvals(A) if A.size else np.array([])
-        ctrl.append({"name": name, "order": int(A.shape[0]), "box": rec["designed_for"]["box"],
+        ctrl.append({"name": label(name), "order": int(A.shape[0]), "box": rec["designed_for"]["box"],
                      "rp_mu": rec["designed_for"]["rp_mu"],
                      "poles": ", ".join(f"{p.real:.4g}{p.imag:+.4g}j" if abs(p.imag) > 0 else f"{p.real:.4g}"
                                          for p in sorted(poles, key=lambda z: (z.real, z.imag)))})
-    return {"comparison": html_table(wide), "bisection": html_table(bisection),
-            "evidence": html_table(notes[["design", "quantity", "value", "text", "unit", "evidence"]]),
-            "controllers": ctrl, "plant": controller["plant"]}
+    rows = summary[["design", "quantity", "value", "text", "unit", "evidence"]].copy()
+    unstable = [q in step_metrics and stab.get(d, "stable") != "stable" for d, q in zip(rows["design"], rows["quantity"])]
+    rows["quantity"] = [heading(q) if q in labels() else q for q in rows["quantity"]]
+    return {"comparison": html_table(wide, name_columns=("design",)), "bisection": html_table(bisection),
+            "evidence": html_table(rows, unstable=unstable), "controllers": ctrl, "plant": controller["plant"]}
+
+
+def with_unit(text, unit):
+    """A claim's shown value with its unit (``"10.249"`` -> ``"10.249 rad/s"``; unit ``-``, text and
+    "undefined" get none). The digits the claims table shows are kept (they are the printed decimals plus
+    two); only an integer-valued number loses its zeros and nan/inf read as words (:func:`readable`)."""
+    t = str(text).strip()
+    if t.lower() in ("", "nan", "inf", "-inf", "+inf", "none", "true", "false"):
+        t = readable(t)
+    elif _numeric_text(t) and not t.startswith("[") and float(t).is_integer() and abs(float(t)) < 1e9:
+        t = str(int(float(t)))
+    if unit in ("", "-", None) or not _numeric_text(t):
+        return t
+    return f"{t} {unit}"
+
+
+def _numeric_text(t):
+    t = str(t).strip()
+    if t.startswith("[") and t.endswith("]"):          # an interval
+        return True
+    try:
+        float(t)
+    except ValueError:
+        return False
+    return True
+
+
+def montecarlo_rows(mc, config):
+    """The Monte Carlo table as a reader sees it: a peak over no stable draw says so, a loop without a
+    torque signal says that (never a ``nan``)."""
+    rows = []
+    for r in ([] if mc is None else mc.to_dict("records")):
+        none_stable = float(r["fraction_stable"]) == 0
+        no_torque = r["loop"] in ("literal", "modal")
+
+        def peak(key, torque=False):
+            if none_stable:
+                return "— (no stable draw)"
+            if torque and no_torque:
+                return f"undefined (the {r['loop']} loop has no torque step)"
+            return readable(r[key])
+        rows.append({"controller": label(r["controller"]), "loop": r["loop"], "n": int(r["n"]),
+                     "fraction_stable": f"{float(r['fraction_stable']):.3f}",
+                     "wps_median": peak("peak_WpS_median"), "wps_p95": peak("peak_WpS_p95"),
+                     "tau_median": peak("peak_torque_median", True), "tau_p95": peak("peak_torque_p95", True)})
+    return rows
+
+
+def first_screen(registry, claims, verdicts, config, fact_tables):
+    """The findings summary: the causes that hold (sentence, claims explained with their statuses, evidence),
+    the failing claims no cause explains, the counts per part of the paper, and what rescues each claim that
+    only another reading reproduces."""
+    base = baseline(config["readings"])
+    causes, unexplained = ([], []) if fact_tables is None else summarize_causes(
+        load_causes(registry=registry), fact_tables, config["readings"], verdicts, registry)
+    status = dict(zip(verdicts["id"], verdicts["literal_status"]))
+    best = dict(zip(verdicts["id"], verdicts["best_status"]))
+    def failing_status(c):          # the status that makes the claim fail: the literal one, else the best
+        return status[c] if status[c] in ("discrepant", "contradicted") else best[c]
+    shown = [{"id": f.cause.id, "title": f.cause.title, "text": f.text, "evidence": f.cause.evidence,
+              "failing": [(c, status[c], failing_status(c)) for c in f.failing],
+              "others": [(c, status.get(c, "pending"), best.get(c, "pending")) for c in f.others]}
+             for f in causes if f.holds]
+    return {"causes": shown, "unexplained": [(c, status[c], failing_status(c)) for c in unexplained],
+            "parts": part_counts(registry, verdicts, literal_rows(claims, base)),
+            "rescues": rescues(claims, verdicts, base),
+            "n_failing": len({c for f in causes if f.holds for c in f.failing} | set(unexplained))}
 
 
 def build_context(claims, registry, config, figures, commit="unknown", generated=None, montecarlo=None,
-                  tables=None, timings=None, captions=None, verdicts=None, redesign=None):
+                  tables=None, timings=None, captions=None, verdicts=None, redesign=None, fact_tables=None):
     """Everything the template shows.
 
     Parameters
@@ -259,6 +413,9 @@ def build_context(claims, registry, config, figures, commit="unknown", generated
     verdicts : pandas.DataFrame, optional
         ``results/verdicts.csv``; default: derived from ``claims``. It must hold exactly the
         claims of ``claims`` (a stale table is refused).
+    fact_tables : dict, optional
+        Results path -> DataFrame of every table the causes read (:func:`replication.report.causes.
+        fact_table_paths`); without them the findings summary lists no causes.
     """
     captions = {f.key: f for f in (captions if captions is not None else load_figures())}
     claims = claims.fillna("")
@@ -273,14 +430,15 @@ def build_context(claims, registry, config, figures, commit="unknown", generated
         across = rows["status"].value_counts()
         summary.append({
             "id": e.id, "location": e.location, "quantity": e.quantity, "unit": e.unit,
-            "published": lit["published"] if e.published is not None else "not given",
-            "replicated": lit["replicated"], "status": lit["status"], "reason": lit["reason"],
+            "published": with_unit(lit["published"], e.unit) if e.published is not None else "not given",
+            "replicated": with_unit(lit["replicated"], e.unit), "status": lit["status"], "reason": lit["reason"],
             "evidence": lit["evidence"], "note": lit["note"], "stage": e.stage,
             "table": f"results/{e.stage}/quantities.csv", "source_quantity": e.replicated.get("quantity", ""),
             "across": [(s, int(across[s])) for s in STATUSES if s in across],
             "n_readings": len(rows),
             "n_fragile": n_fragile(rows),
-            "rows": rows.to_dict("records"),
+            "rows": [{**r, "replicated": with_unit(r["replicated"], e.unit)} for r in rows.to_dict("records")],
+            "part": part_of(e.stage) if e.stage else "",
         })
     readings = []
     effects = axis_effects(claims, config)
@@ -306,6 +464,7 @@ def build_context(claims, registry, config, figures, commit="unknown", generated
         for cid in figure_claims(k, registry):
             fig_keys.setdefault(cid, []).append(k)
     return {
+        "first_screen": first_screen(registry, claims, verdicts, config, fact_tables),
         "findings": findings(verdicts, summary, fig_keys, claims),
         "title": "Replication report",
         "paper": ("Design and Development of a μ-Synthesis Controller for a Flexible Robotic "
@@ -323,7 +482,7 @@ def build_context(claims, registry, config, figures, commit="unknown", generated
         "figures": [{"key": k, "caption": captions[k].caption if k in captions else k, "src": figure_data_uri(p),
                      "supplementary": k in captions and captions[k].supplementary,
                      "claims": figure_claims(k, registry)} for k, p in figures.items()],
-        "montecarlo": [] if montecarlo is None else montecarlo.to_dict("records"),
+        "montecarlo": montecarlo_rows(montecarlo, config),
         "redesign": redesign,
         "tables": [(title, text, html_table(df)) for title, text, df in (tables or [])],
         "montecarlo_config": config.get("montecarlo", {}),
@@ -346,6 +505,14 @@ def _literal(df, config, keep=()):
     """Rows of a stage table at the literal reading (axes "*" or the first configured option);
     the axes in ``keep`` are not filtered."""
     return df[literal_mask(df, baseline(config["readings"]), keep)]
+
+
+def _unstable_cells(df, mask, columns):
+    """``df`` with the cells of ``columns`` reading "unstable" on the rows of ``mask``."""
+    df = df.copy()
+    for c in columns:
+        df[c] = [("unstable" if m else v) for m, v in zip(mask, df[c])]
+    return df
 
 
 def stage_tables(t, config):
@@ -371,18 +538,22 @@ def stage_tables(t, config):
                "peak_torque_nominal"]
     tr = _literal(tr[tr["quantity"].isin(metrics)], config, keep=("loop",))
     if len(tr):
-        shown = tr.assign(value=tr["value"].where(tr["text"].fillna("") == "", other=np.nan))
+        txt = tr["text"].fillna("").astype(str)
+        shown = tr.assign(value=[t if t else v for t, v in zip(txt, tr["value"])])
+        unit = {q: labels()[q]["unit"] for q in metrics}
+        shown = shown.assign(unit=[unit[q] for q in shown["quantity"]])
         out.append(("Step-response metrics (Figs. 11, 14; spec of Eq. 39)",
-                    f"{printed('fig11.step_input')} step with Eq. 44, nominal plant; inf = unstable closed loop, "
-                    "NaN = undefined under "
-                    "the loop reading. The spec is that of the spec.* claims (Eq. 39).",
-                    shown[["quantity", "loop", "value"]]))
+                    f"{printed('fig11.step_input')} step with Eq. 44, nominal plant; unstable = the closed loop is "
+                    "unstable (no step response), undefined = the loop reading has no angle θ to step. The spec is "
+                    "that of the spec.* claims (Eq. 39).",
+                    shown[["quantity", "loop", "value", "unit"]]))
     mc = _literal(t["mu_controllers"], config, keep=("loop",))
     if len(mc):
         out.append(("mu analysis of every controller (Fig. 10)", "Peaks over frequency of NP = sigma-bar(W_p S), "
                     "RS and RP (mu upper bounds, first n12 and Delta readings), ||W_m T|| and ||K S||, literal plant "
-                    "reading; inf = the closed loop is not stable.",
-                    mc[["controller", "loop", "closed_loop", "max_real_pole", "np", "rs", "rp", "wmt", "ks"]]))
+                    "reading; unstable = the closed loop is not stable (no norm or mu exists).",
+                    _unstable_cells(mc[["controller", "loop", "closed_loop", "max_real_pole", "np", "rs", "rp", "wmt",
+                                        "ks"]], mc["closed_loop"] != "stable", ("np", "rs", "rp", "wmt", "ks"))))
     sq = t["synthesis"]
     sq = _literal(sq, config, keep=("uncertainty_weight",))
     if len(sq):

@@ -20,6 +20,10 @@ rule report:
                  "figures/fig09.png", "figures/fig10.png", "figures/fig11.png", "figures/fig12.png",
                  "figures/fig13.png", "figures/fig14.png", "figures/fig15.png", "figures/fig16.png", "figures/fig17.png",
                  "figures/fig18.png", "figures/fig11_redesign.png"],
+        # the tables the findings summary's causes read (replication/report/causes.py: fact_table_paths)
+        facts=[f"results/{s}/quantities.csv" for s in ("modal", "plants", "uncertainty", "controllers", "stability",
+                                                       "rootlocus", "mu", "timeresp", "pid", "synthesis", "realbox")]
+              + ["results/mu/controllers.csv", "results/plants/poles.csv", "results/plants/parameters.csv"],
         code=code_inputs("report"),
     output:
         html="report/index.html",

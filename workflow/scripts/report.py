@@ -17,12 +17,14 @@ config = validate_config(dict(p.config))
 tables = stage_tables({k: read_table(inp[k]) for k in ("history", "hsv", "unit_gain", "timeresp", "pid_gains",
                                                    "mu_controllers", "synthesis", "realbox_margins")},
                       config)
+facts = {f: read_table(f) for f in inp.facts}
 ctx = build_context(claims, load_registry(inp.registry), config, figures, commit=git_commit(p.basedir),
                     montecarlo=read_table(inp.montecarlo), tables=tables,
                     timings=rule_times(Path(inp.claims).parent / "benchmarks"),
                     verdicts=read_table(inp.verdicts, keep_default_na=False),
                     redesign=redesign_context(read_table(inp.redesign_summary), read_table(inp.redesign_bisection),
-                                              read_json(inp.redesign_controller, ("plant", "controllers"))))
+                                              read_json(inp.redesign_controller, ("plant", "controllers"))),
+                    fact_tables=facts)
 html = render_report(ctx)
 with write_with_manifest(out.html, format="html") as tmp:     # verified before every run, like the tables
     tmp.write_text(html, encoding="utf-8")
