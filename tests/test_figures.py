@@ -226,3 +226,18 @@ def test_fig06_says_when_it_does_not_draw_2_to_the_6_plants():
     assert "2 corner plants, not 2^6 = 64" in texts(relative_error_figure(_curves(2), "Fig. 6"))
     assert "corner plants, not" not in texts(relative_error_figure(_curves(64), "Fig. 6"))
     plt.close("all")
+
+
+def test_a_diverging_response_is_said_on_the_figure():
+    """A time figure whose curve grows without bound says so (the caption's plant does not diverge)."""
+    import numpy as np
+    import pandas as pd
+    from replication.report.figures import _diverges, time_figure
+    t = np.linspace(0, 20, 2001)
+    settled = 1 - np.exp(-t) * np.cos(3 * t)
+    growing = np.exp(0.8 * t) * np.sin(3 * t)
+    assert not _diverges(t, settled) and _diverges(t, growing)
+    fig = time_figure(pd.DataFrame({"t": t, "a": settled, "b": growing}), ["a", "b"], ["nominal", "uncertain"],
+                      "y [-]", caption="Figure X.")
+    title = fig.axes[0].get_title()
+    assert "the uncertain response diverges" in title and "nominal response diverges" not in title

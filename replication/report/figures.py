@@ -258,10 +258,23 @@ def time_figure(curves, columns, labels, ylabel, caption="", scale=1.0, styles=N
         ax.set_ylabel(ylabel)
         if len(absent) < len(columns):
             ax.legend(fontsize=8)
+        grows = [lab for col, lab in zip(columns, labels) if lab not in absent and _diverges(curves["t"], curves[col])]
         ax.set_title(wrap(caption, 90) + differs(*(f"no {lab} curve ({missing.get(lab, 'no finite values')})"
-                                                   for lab in absent), width=90), fontsize=9)
+                                                   for lab in absent),
+                                                 *(f"the {lab} response diverges (unstable closed loop)"
+                                                   for lab in grows), width=90), fontsize=9)
         fig.tight_layout()
     return fig
+
+
+def _diverges(t, y):
+    """Whether a simulated response grows without bound: its largest magnitude in the last tenth of the horizon
+    exceeds 100 times that in the first tenth (a settling or oscillating response does not)."""
+    t, y = np.asarray(t, dtype=float), np.abs(np.asarray(y, dtype=float))
+    if not np.isfinite(y).all():
+        return True
+    n = max(1, len(t) // 10)
+    return bool(y[-n:].max() > 100 * max(y[:n].max(), 1e-12))
 
 
 #: Fig. 15 draws no magnitude below this fraction of the largest |K_ij| of our controllers: entries that small
