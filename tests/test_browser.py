@@ -44,7 +44,7 @@ def test_report_in_chromium(fast_run):
             assert page.locator(f"[id='{href[1:]}']").count() == 1, href
         # no raw nan, inf, overflowed number or internal identifier in any table cell
         cells = page.eval_on_selector_all("td, th", "cs => cs.map(c => c.innerText)")
-        raw = [c for c in cells if re.search(r"\b(nan|NaN|inf)\b|\de\+(1[3-9]|[2-9]\d)", c)]
+        raw = [c for c in cells if re.search(r"\b(nan|NaN|inf)\b|\de\+(1[3-9]|[2-9]\d|\d{3})|^\s*∞\s*$", c)]
         assert raw == [], raw[:5]
         ids = ("dk_box", "rs_mu_complex", "mc_spec_fraction", "realbox.split_max_mu", "np_achievable")
         named = [c for c in cells if any(i in c for i in ids) or c.strip() == "W_a"]

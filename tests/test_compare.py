@@ -151,3 +151,37 @@ def test_the_unstable_marker_is_not_the_stability_class():
     assert UNSTABLE != "unstable"
     assert compare("unstable", "unstable", "category").status == "reproduced"
     assert compare("stable", "unstable", "category").status == "contradicted"
+
+
+@given(st.floats(-50, 50), st.floats(0, 50), st.sampled_from(["1", "0", "-2.5", "10"]),
+       st.sampled_from(["at_most", "below"]), st.booleans())
+def test_a_decided_threshold_bracket_agrees_with_every_point(lo, width, published, rule, unbounded):
+    hi = math.inf if unbounded else lo + width
+    c = compare(published, lo, rule, bracket=(lo, hi))
+    if c.status != "not-determinable":
+        for x in [lo + (min(width, 1e3) * k / 8) for k in range(9)] + ([1e300] if unbounded else [hi]):
+            assert compare(published, x, rule).status == c.status
+
+
+@pytest.mark.parametrize("published, bracket, status", [
+    ("0", (-0.004, 0.004), "reproduced"), ("0", (0.01, 0.02), "reproduced"), ("0", (0.6, math.inf), "discrepant"),
+    ("-0.45", (-0.4469, -0.4451), "reproduced"), ("-0.45", (-0.5, -0.47), "discrepant")])
+def test_brackets_at_zero_and_negative_values(published, bracket, status):
+    assert compare(published, bracket[0], "digits", bracket=bracket).status == status
+
+
+def test_a_diverging_value_is_discrepant_not_an_error():
+    """A diverging simulation's 7.5e33 is compared (Decimal needs the precision), shown in 4 digits."""
+    c = compare("5", 7.476e33, "digits")
+    assert (c.status, c.replicated) == ("discrepant", "7.476e+33") and "e+35 %" in c.reason
+    assert compare("5", 1e300, "digits", bracket=(6.0, 1e300)).status == "discrepant"
+
+
+def test_an_integer_claim_shows_an_integer():
+    assert compare("2", 4.0, "digits").replicated == "4"
+    assert compare("1", 0.9961, "digits").replicated == "1.00"     # rounded, not an integer
+
+
+def test_unstable_evidence_refuses_a_stable_class():
+    with pytest.raises(ValueError, match="expected 'unstable' or 'marginal'"):
+        unstable_evidence(-1.0, cls="stable")

@@ -215,3 +215,77 @@ def test_a_fact_from_a_table_not_given_is_an_error(tmp_path):
     cs = C.load_causes(_cause_file(tmp_path, BASE), reg)
     with pytest.raises(C.CauseError, match="was not given to the report"):
         C.summarize_causes(cs, {}, READINGS, _verdicts({}), reg)
+
+
+# --- the page's own formatting -----------------------------------------------------------------------------
+
+from replication.report.page import montecarlo_rows, redesign_context, with_unit  # noqa: E402
+
+
+@pytest.mark.parametrize("text, unit, shown", [
+    ("10.249", "rad/s", "10.249 rad/s"), ("0.000261", "-", "0.000261"), ("1.00", "-", "1.00"),
+    ("4", "states", "4 states"), ("[0.0028, 1.336]", "-", "[0.0028, 1.336]"), ("[0.1, 0.2]", "s", "[0.1, 0.2] s"),
+    ("undefined", "s", "undefined"), ("unstable", "%", "unstable"), ("inf", "N m", "∞"), ("nan", "s", "—"),
+    ("holds", "-", "holds")])
+def test_with_unit_keeps_the_digits_and_units_only_numbers(text, unit, shown):
+    assert with_unit(text, unit) == shown
+
+
+def test_the_monte_carlo_table_says_why_a_peak_is_missing():
+    mc = pd.DataFrame([
+        {"controller": "eq44", "loop": "literal", "n": 200, "fraction_stable": 1.0, "peak_WpS_median": 3.05e5,
+         "peak_WpS_p95": 4.2e5, "peak_torque_median": math.nan, "peak_torque_p95": math.nan},
+        {"controller": "eq44", "loop": "physical", "n": 200, "fraction_stable": 0.0, "peak_WpS_median": math.nan,
+         "peak_WpS_p95": math.nan, "peak_torque_median": math.nan, "peak_torque_p95": math.nan},
+        {"controller": "ours", "loop": "physical", "n": 200, "fraction_stable": 0.5, "peak_WpS_median": 2.0,
+         "peak_WpS_p95": 3.0, "peak_torque_median": 1.25, "peak_torque_p95": 2.5}])
+    rows = montecarlo_rows(mc, {})
+    assert rows[0]["controller"] == "Eq. 44" and rows[0]["wps_median"] == "305000"
+    assert rows[0]["tau_median"].startswith("undefined (the literal loop has no torque step")
+    assert rows[1]["wps_median"] == rows[1]["tau_median"] == "— (no stable draw)"
+    assert (rows[2]["tau_median"], rows[2]["tau_p95"]) == ("1.25", "2.5")
+
+
+def test_the_redesign_section_shows_every_row_and_no_diverging_number():
+    rows = []
+    for d, stab, peak in (("dk_box", "stable", 1.047), ("eq44", "unstable", 7.476e33)):
+        rows += [{"design": d, "quantity": "nominal_stability", "value": math.nan, "text": stab, "unit": "",
+                  "evidence": ""},
+                 {"design": d, "quantity": "peak_torque", "value": peak, "text": "", "unit": "N m", "evidence": ""},
+                 {"design": d, "quantity": "worst_corner_overshoot", "value": math.inf, "text": "", "unit": "%",
+                  "evidence": ""}]
+    rows.append({"design": "weights", "quantity": "np_achievable", "value": 0.9936, "text": "", "unit": "",
+                 "evidence": "NP of an H-infinity design"})
+    summary = pd.DataFrame(rows)
+    bis = pd.DataFrame({"step": [0], "box": [0.25], "rp_mu": [10.8], "np_mu": [2.1], "rs_mu": [math.nan],
+                        "k_order": [41], "converged": [True], "reached": ["no"]})
+    ctrl = {"plant": {}, "controllers": {"dk_box": {"A": [[-1.0]], "designed_for": {"box": 0.25, "rp_mu": 10.8}}}}
+    ctx = redesign_context(summary, bis, ctrl)
+    html = ctx["comparison"] + ctx["evidence"] + ctx["bisection"]
+    assert "best achievable NP" in html and "0.9936" in html               # a row outside the comparison list
+    assert "unstable" in html and "unstable (a corner)" in html
+    assert not re.search(r"\b(nan|inf)\b|e\+33|∞|dk_box|np_achievable", html)
+    assert ctx["controllers"][0]["name"] == "DK design (redesign)"
+
+
+@pytest.mark.slow
+def test_the_shipped_causes_hold_on_a_run(fast_run):
+    """On the fast configuration's run every shipped cause can be evaluated from the tables the report reads,
+    and the printed weights' incompatibility holds (its bound at omega = 0 is a closed form: 98.9)."""
+    tmp = fast_run[0]
+    from replication.claims.readings import ALL_AXES as AX
+    tables = {}
+    for f in C.fact_table_paths():
+        path = tmp / f
+        if path.exists():
+            tables[f] = pd.read_csv(path, dtype={a: str for a in AX} | {"text": str}, keep_default_na=False,
+                                    na_values={"value": ["", "nan"]})
+    cfg = yaml.safe_load((REPO / "config" / "fast.yaml").read_text())
+    full = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    readings = {**full["readings"], **cfg["readings"]}
+    v = pd.read_csv(tmp / "results" / "verdicts.csv")
+    found, _ = C.summarize_causes(C.load_causes(), tables, readings, v)
+    by = {f.cause.id: f for f in found}
+    wp0, wm0 = 1.82 / 2e-4, 0.25 * (1000 / 50) ** 2            # |W_p(0)|, |W_m(0)| of Eqs. 39, 38
+    assert by["weights_incompatible"].holds and f"{wp0 * wm0 / (wp0 + wm0):.3g}" in by["weights_incompatible"].text
+    assert by["wm_low_frequency"].holds and f"{wm0:.4g}" in by["wm_low_frequency"].text

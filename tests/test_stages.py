@@ -825,8 +825,8 @@ def test_mu_curves_against_singular_values(mu_tables, cfg):
     # one full complex block: mu = sigma-bar, the RS peak is ||W_m T_1||_inf
     rs = _q(q, "rs_peak", delta_structure="full", **lit)["value"].item()
     assert_hinf_norm(rs, Wm2 * T1, what="rs_peak")
-    # the margin of Sec. 4.3 is 1 / mu_Delta(N_11): one definition with RS (Eq. 25), not the output-side W_m T
-    assert _q(q, "rs_margin", delta_structure="full", **lit)["value"].item() == pytest.approx(1 / rs, rel=1e-12)
+    # the margin of Sec. 4.3 is 1 / mu_Delta(N_11): one definition with RS (Eq. 25), not the output-side W_m T;
+    # for a full block mu = sigma-bar, so 1 / margin is ||W_m T_1||_inf (checked independently of the stage)
     assert_hinf_norm(1 / _q(q, "rs_margin", delta_structure="full", **lit)["value"].item(), Wm2 * T1,
                      what="1 / rs_margin")
     assert _q(q, "all_achieved", delta_structure="full", n12="eq28", **lit)["text"].item() == "false"

@@ -23,7 +23,9 @@ Statuses, in the order they are decided:
     :data:`UNSTABLE`): an unstable loop has no overshoot, rise time, steady-state
     error, H-infinity norm, mu peak or stability margin, and the claim presupposes
     one. Every such claim of that loop gets this status with the same evidence
-    (:func:`unstable_evidence`).
+    (:func:`unstable_evidence`). Not so a claim that compares two loops (a perturbed response larger than
+    the nominal one, more torque than another controller): with one of them unstable the comparison is
+    undefined, and the stage reports :data:`UNDEFINED` (``not-determinable``).
 
 One rule per kind of evidence:
 
@@ -46,7 +48,7 @@ table applies it to every row (:mod:`replication.claims.evaluate`).
 
 import math
 from dataclasses import dataclass
-from decimal import ROUND_HALF_UP, Decimal
+from decimal import ROUND_HALF_UP, Decimal, localcontext
 
 from .registry import parse_number, printed_decimals
 
@@ -68,6 +70,8 @@ UNSTABLE = "unstable loop"
 def unstable_evidence(max_real_pole, loop="the closed loop", cls="unstable"):
     """The one evidence text of every quantity of a loop that is not stable: ``"unstable, max Re p = 1.52
     (...)"``; ``cls="marginal"`` for poles on the imaginary axis (no step response settles either)."""
+    if cls not in ("unstable", "marginal"):
+        raise ValueError(f"cls: expected 'unstable' or 'marginal', got {cls!r}")
     what = "unstable" if cls == "unstable" else "not stable (poles on the imaginary axis)"
     return f"{what}, max Re p = {max_real_pole:.3g} ({loop})"
 DEFAULT_REL_TOL = 0.02
@@ -102,7 +106,9 @@ class Comparison:
 def round_printed(value, decimals):
     """Round half away from zero to ``decimals`` places, as a printed number would be."""
     q = Decimal(1).scaleb(-decimals)
-    return float(Decimal(repr(float(value))).quantize(q, rounding=ROUND_HALF_UP))
+    with localcontext() as ctx:            # enough digits for any finite double (quantize needs them all)
+        ctx.prec = 420
+        return float(Decimal(repr(float(value))).quantize(q, rounding=ROUND_HALF_UP))
 
 
 def _as_bool(value):
@@ -119,12 +125,22 @@ def _as_bool(value):
 
 
 def _fmt(value, decimals):
-    """The printed decimals plus two, or three significant digits when that would show 0."""
+    """The printed decimals plus two, or three significant digits when that would show 0; an integer value of
+    an integer claim (no printed decimals, e.g. an order) as an integer."""
     if not math.isfinite(value):
         return str(value)
+    if abs(value) >= 1e9:
+        return f"{value:.4g}"
+    if decimals == 0 and value == round(value):
+        return str(int(value))
     if value != 0 and abs(value) < 10.0 ** (-(decimals + 2)):
         return f"{value:.3g}"
     return f"{value:.{decimals + 2}f}"
+
+
+def _pct(rel):
+    """A relative error as shown in a reason: ``+0.64 %``, ``+1.5e+35 %`` for a diverging value."""
+    return f"{100 * rel:+.2f} %" if abs(rel) < 1e6 else f"{100 * rel:+.3g} %"
 
 
 def compare(published, replicated, rule, rel_tol=DEFAULT_REL_TOL, available=True, stage=None, bracket=None):
@@ -168,8 +184,8 @@ def compare(published, replicated, rule, rel_tol=DEFAULT_REL_TOL, available=True
     if isinstance(replicated, str) and replicated == UNDEFINED:
         return Comparison("not-determinable", UNDEFINED, reason="undefined under this reading (see evidence)")
     if isinstance(replicated, str) and replicated == UNSTABLE:
-        return Comparison("contradicted", "unstable", reason="the closed loop is unstable: the quantity has no finite "
-                          "value, and the claim presupposes one (see evidence)")
+        return Comparison("contradicted", "unstable", reason="the closed loop is not stable: the quantity has no "
+                          "finite value, and the claim presupposes one (see evidence)")
     if not available or replicated is None or (isinstance(replicated, float) and math.isnan(replicated)):
         where = f"stage {stage!r}" if stage else "its stage"
         return Comparison("pending", shown, reason=f"{where} has not computed it yet")
@@ -206,9 +222,9 @@ def compare(published, replicated, rule, rel_tol=DEFAULT_REL_TOL, available=True
         ok = abs(rel_err) <= rel_tol
     if ok:
         return Comparison("close", shown, abs_err, rel_err,
-                          f"differs by {100 * rel_err:+.2f} %, within {100 * rel_tol:g} %")
+                          f"differs by {_pct(rel_err)}, within {100 * rel_tol:g} %")
     return Comparison("discrepant", shown, abs_err, rel_err,
-                      f"differs by {100 * rel_err:+.2f} %, outside {100 * rel_tol:g} %")
+                      f"differs by {_pct(rel_err)}, outside {100 * rel_tol:g} %")
 
 
 NUMERIC = ("digits", "at_most", "below")

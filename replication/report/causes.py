@@ -148,6 +148,8 @@ def _literal_rows(df, readings, where):
     for col, want in where.items():
         if col not in df.columns:
             raise CauseError(f"column {col!r} is not in the table (columns {list(df.columns)})")
+        if want == "any":
+            continue
         vals = df[col]
         mask &= (vals.astype(str) == str(want)) if col != "index" else (pd.to_numeric(vals) == int(want))
     for a in ALL_AXES:

@@ -43,7 +43,7 @@ names:
   worst_stable_corner_overshoot: {label: "worst stable corner: overshoot", unit: "%", description: "largest overshoot over the stable corners"}
   worst_stable_corner_peak_torque: {label: "worst stable corner: peak torque", unit: "N m", description: "largest peak torque over the stable corners"}
   mode_shift: {label: "third-mode frequency shift", unit: "-", description: "relative shift of the first two frequencies when the third mode is added"}
-  W_p: {label: "performance weight W_p", unit: "", description: "the performance weight of Eq. 39's template"}
+  W_p: {label: "W_p bandwidth ω_B", unit: "rad/s", description: "the bandwidth of the performance weight of Eq. 39's template"}
   W_u: {label: "input weight W_u", unit: "1/(N m)", description: "the control-effort weight (not given by the paper)"}
   W_a: {label: "third-mode cover W_a", unit: "", description: "the additive weight that covers the third mode's contribution"}
   compatibility_limit: {label: "weight compatibility bound", unit: "-", description: "the least max(|W_p S|, |W_m T|) any controller can reach (S + T = I)"}

@@ -305,6 +305,8 @@ def redesign_context(summary, bisection, controller):
             return readable(t)
         if q in step_metrics and stab.get(d, "stable") != "stable":
             return "unstable"
+        if q.startswith("worst") and isinstance(v, float) and np.isinf(v):
+            return "unstable (a corner)"          # the stage's inf: the worst corner's loop is unstable
         return readable(v)
     cmp["shown"] = [shown(d, q, t, v) for d, q, t, v in zip(cmp["design"], cmp["quantity"], text, cmp["value"])]
     wide = cmp.pivot_table(index="quantity", columns="design", values="shown", aggfunc="first")
@@ -321,21 +323,25 @@ def redesign_context(summary, bisection, controller):
                      "poles": ", ".join(f"{p.real:.4g}{p.imag:+.4g}j" if abs(p.imag) > 0 else f"{p.real:.4g}"
                                          for p in sorted(poles, key=lambda z: (z.real, z.imag)))})
     rows = summary[["design", "quantity", "value", "text", "unit", "evidence"]].copy()
-    unstable = [q in step_metrics and stab.get(d, "stable") != "stable" for d, q in zip(rows["design"], rows["quantity"])]
-    rows["quantity"] = [heading(q) if q in labels() else q for q in rows["quantity"]]
+    unstable = [(q in step_metrics and stab.get(d, "stable") != "stable") or q.startswith("worst")
+                for d, q in zip(rows["design"], rows["quantity"])]
+    rows["value"] = [shown(d, q, t, v) for d, q, t, v in zip(rows["design"], rows["quantity"],
+                                                              rows["text"].fillna("").astype(str), rows["value"])]
+    rows = rows.drop(columns=["text"])
+    rows["unit"] = [u if _numeric_text(v) else "" for u, v in zip(rows["unit"].fillna(""), rows["value"])]
+    rows["quantity"] = [label(q) for q in rows["quantity"]]
     return {"comparison": html_table(wide, name_columns=("design",)), "bisection": html_table(bisection),
             "evidence": html_table(rows, unstable=unstable), "controllers": ctrl, "plant": controller["plant"]}
 
 
 def with_unit(text, unit):
     """A claim's shown value with its unit (``"10.249"`` -> ``"10.249 rad/s"``; unit ``-``, text and
-    "undefined" get none). The digits the claims table shows are kept (they are the printed decimals plus
-    two); only an integer-valued number loses its zeros and nan/inf read as words (:func:`readable`)."""
+    "undefined" get none). The digits the claims table shows are kept as written (the printed decimals plus
+    two, an integer claim's integer: :func:`replication.claims.compare.compare`); nan/inf read as words
+    (:func:`readable`)."""
     t = str(text).strip()
     if t.lower() in ("", "nan", "inf", "-inf", "+inf", "none", "true", "false"):
         t = readable(t)
-    elif _numeric_text(t) and not t.startswith("[") and float(t).is_integer() and abs(float(t)) < 1e9:
-        t = str(int(float(t)))
     if unit in ("", "-", None) or not _numeric_text(t):
         return t
     return f"{t} {unit}"
@@ -507,6 +513,15 @@ def _literal(df, config, keep=()):
     return df[literal_mask(df, baseline(config["readings"]), keep)]
 
 
+def _none_found(pg):
+    """The PID table with the numbers of a search that found no controller (inf ITAE and torque) said as such."""
+    pg = pg.copy()
+    for c in ("itae", "peak_torque", "least_peak_torque"):
+        if c in pg:
+            pg[c] = [("— (none found)" if isinstance(v, float) and np.isinf(v) else v) for v in pg[c]]
+    return pg
+
+
 def _unstable_cells(df, mask, columns):
     """``df`` with the cells of ``columns`` reading "unstable" on the rows of ``mask``."""
     df = df.copy()
@@ -539,9 +554,9 @@ def stage_tables(t, config):
     tr = _literal(tr[tr["quantity"].isin(metrics)], config, keep=("loop",))
     if len(tr):
         txt = tr["text"].fillna("").astype(str)
-        shown = tr.assign(value=[t if t else v for t, v in zip(txt, tr["value"])])
+        vals = [readable(t) if t else readable(v) for t, v in zip(txt, tr["value"])]
         unit = {q: labels()[q]["unit"] for q in metrics}
-        shown = shown.assign(unit=[unit[q] for q in shown["quantity"]])
+        shown = tr.assign(value=vals, unit=[unit[q] if _numeric_text(v) else "" for q, v in zip(tr["quantity"], vals)])
         out.append(("Step-response metrics (Figs. 11, 14; spec of Eq. 39)",
                     f"{printed('fig11.step_input')} step with Eq. 44, nominal plant; unstable = the closed loop is "
                     "unstable (no step response), undefined = the loop reading has no angle θ to step. The spec is "
@@ -569,8 +584,12 @@ def stage_tables(t, config):
                     "(lower end certified by the mixed-mu bound, upper end a destabilising parameter set confirmed "
                     "by substitution; 0 = unstable at the centre), where the mu bound peaks, where the "
                     "destabilising pole crosses, and for Eq. 44 what the branch and bound of the box concluded.",
-                    rb[["controller", "loop", "plant_parameters", "damping", "margin_lower", "margin_upper",
-                        "peak_frequency", "crossing_frequency", "destabilizing", "box_split"]]))
+                    _unstable_cells(rb.assign(margin_upper=[("none found within the search limit" if
+                                                              isinstance(v, float) and np.isinf(v) else v)
+                                                             for v in rb["margin_upper"]])[["controller", "loop", "plant_parameters", "damping", "margin_lower",
+                                        "margin_upper", "peak_frequency", "crossing_frequency", "destabilizing",
+                                        "box_split"]], rb["margin_upper"] == 0, ("margin_lower", "margin_upper")),
+                    ))
     pg = t["pid_gains"]
     if len(pg):
         cols = [c for c in ("plant_parameters", "damping", "design", "family", "kp", "ki", "kd", "N", "itae",
@@ -581,5 +600,6 @@ def stage_tables(t, config):
                     "per plant reading: design = budget (peak torque within the stated budget; the claims use it) "
                     "and unconstrained; family = which of them won; at_edge = gains on a finite edge of the box (a "
                     "finding about the box, not a result); n_stabilising = stabilising controllers found, "
-                    "least_peak_torque = the least peak torque among them (the paper gives no gains).", pg[cols]))
+                    "least_peak_torque = the least peak torque among them (the paper gives no gains).",
+                    _none_found(pg[cols])))
     return out

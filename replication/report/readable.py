@@ -67,6 +67,8 @@ def readable(value, digits=4):
             return "−∞"
         if low in ("true", "false"):
             return "yes" if low == "true" else "no"
+        if low == "unstable loop":                 # replication.claims.compare.UNSTABLE
+            return "unstable"
         try:
             return readable(float(t), digits) if _looks_numeric(t) else value
         except ValueError:

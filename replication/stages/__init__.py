@@ -26,7 +26,7 @@ QUANTITIES = {
                             "S_stability", "T_stability", "eq40_nominal_stability", "eq40_perturbed_stability"}),
     "rootlocus": frozenset({"eq40_offdiagonal_loci_similar", "eq40_rootlocus_stability", "eq44_rootlocus_stability"}),
     "mu": frozenset({"all_achieved", "ks_peak", "np_peak", "np_rs_jointly_possible", "rp_peak", "rs_margin",
-                     "rs_peak", "weight_limit_at_0", "wmt_peak"}),
+                     "rs_peak", "weight_limit_at_0", "wm_at_0", "wmt_peak", "wp_at_0"}),
     "timeresp": frozenset({"higher_modes_negligible", "overshoot_nominal", "peak_torque_nominal", "rise_time_nominal",
                            "settling_time_nominal", "spec_met_nominal", "spec_met_perturbed", "ss_error_nominal",
                            "tip_perturbed_larger", "tip_vibration_suppressed", "torque_perturbed_larger"}),

@@ -2,6 +2,7 @@
 (Fig. 13) for the modified controller of Eq. 44, and the controller-independent
 limit that S + T = I puts on the printed weights."""
 
+import control
 import numpy as np
 import pandas as pd
 
@@ -91,13 +92,13 @@ def margin_row(rs, reading, ds, wmv, wmf):
     refined mu peak (one point for a full Delta, where mu is sigma-bar). One definition for every reading:
     under ``uncertainty_model: real_box`` it is robstab's margin of the same loop (stage ``realbox``)."""
     lo_mu = rs.lower if np.isfinite(rs.lower) and rs.lower > 0 else np.nan
-    hi = 1.0 / lo_mu if np.isfinite(lo_mu) else np.inf
-    bracket = (1.0 / rs.upper, max(hi, 1.0 / rs.upper))
+    hi = 1.0 / lo_mu if np.isfinite(lo_mu) else np.inf        # no lower bound: the margin is at least 1/upper
+    point = np.isfinite(lo_mu) and rs.lower >= rs.upper * (1 - PEAK_ACCURACY)      # mu known to the accuracy
     return quantity_row("rs_margin", 1.0 / rs.upper, reading, evidence=(
         f"1 / mu_Delta(N_11) with N_11 = W_m T_1 (Eqs. 25, 28; {ds} Delta): "
         + rs.describe("mu upper bound") + f"; for comparison, the output-side ||W_m T||_inf of Sec. 3's "
         f"stacked N is {wmv:.6g} at {_where(wmf)}, 1 / it = {1 / wmv:.4g}"), accuracy=PEAK_ACCURACY,
-        bracket=bracket if np.isfinite(lo_mu) and rs.lower < rs.upper * (1 - PEAK_ACCURACY) else None)
+        bracket=None if point else (1.0 / rs.upper, max(hi, 1.0 / rs.upper)))
 
 
 def controller_peaks(name, K, Gl, Wm, Wp, Wu, config, r):
@@ -142,6 +143,8 @@ def compute(config, parameters, coefficients, registry=None, ours=None):
     limit_ev = (f"S + T = I gives max(|W_p S|, |W_m T|) >= |W_p||W_m|/(|W_p|+|W_m|) for any controller; "
                 f"this exceeds 1 on {band_txt} (it is {lim0:.3g} at omega = 0 and {lim[k01]:.3g} at 0.01 rad/s)")
     rows.append(quantity_row("np_rs_jointly_possible", not bands, evidence=limit_ev))
+    rows.append(quantity_row("wm_at_0", float(np.abs(control.evalfr(Wm, 0))), evidence="|W_m(0)| of Eq. 38"))
+    rows.append(quantity_row("wp_at_0", float(np.abs(control.evalfr(Wp, 0))), evidence="|W_p(0)| of Eq. 39"))
     rows.append(quantity_row("weight_limit_at_0", lim0, evidence=(
         "|W_p(0)| |W_m(0)| / (|W_p(0)| + |W_m(0)|): the least max(|W_p S|, |W_m T|) any controller can have at "
         "omega = 0 (S + T = I)")))
