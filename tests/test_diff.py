@@ -64,6 +64,13 @@ def test_a_better_status_fails_the_strict_gate_but_not_fail_on_worse():
     ("1", "at_most", "inf", "1e300", True),
     ("holds", "holds", "holds", "fails", True),
     ("stable", "category", "stable", "stable", False),
+    # intervals (a robstab margin): each end by the same rule
+    ("5", "digits", "[0.002797, 1.336]", "[0.002801, 1.341]", False),    # both ends within 0.5
+    ("5", "digits", "[0.002797, 1.336]", "[0.002797, 1.9]", True),       # the upper end moved 0.56
+    ("1", "below", "[0.4, 1.2]", "[0.4, 1.2003]", False),               # 2.5e-4 < 1e-3
+    ("5", "digits", "[0.75, unbounded)", "[0.75, unbounded)", False),
+    ("5", "digits", "[0.75, unbounded)", "[0.75, 1.98]", True),
+    ("5", "digits", "[0.75, 1.98]", "0.75", True),                       # interval -> point: text changed
 ])
 def test_value_moved_rule(published, rule, a, b, moved):
     assert value_moved(a, b, published, rule) is moved

@@ -131,6 +131,20 @@ def _number(text):
         return None
 
 
+def _interval(text):
+    """(lower, upper) of an interval as ``compare`` shows it (``"[0.0028, 1.336]"``, ``"[0.75, unbounded)"``),
+    else None."""
+    t = str(text).strip()
+    if not t.startswith("["):
+        return None
+    body = t[1:].rstrip("])")
+    parts = [x.strip() for x in body.split(",")]
+    if len(parts) != 2:
+        return None
+    lo, hi = _number(parts[0]), (math.inf if parts[1] == "unbounded" else _number(parts[1]))
+    return None if lo is None or hi is None else (lo, hi)
+
+
 def value_moved(a, b, published, rule, rtol=DEFAULT_RTOL):
     """Whether replicated value ``b`` moved from ``a`` beyond its printed digits (module rule).
 
@@ -145,6 +159,9 @@ def value_moved(a, b, published, rule, rtol=DEFAULT_RTOL):
     rtol : float
         Relative tolerance for numeric values without printed digits.
     """
+    ia, ib = _interval(a), _interval(b)
+    if ia is not None and ib is not None:        # an interval moved when either end moved (the same rule)
+        return any(value_moved(repr(x), repr(y), published, rule, rtol) for x, y in zip(ia, ib))
     fa, fb = _number(a), _number(b)
     if fa is None or fb is None:
         return a != b
