@@ -32,6 +32,8 @@ realbox:
   max_boxes: 0
   exact_boxes: 0        # no Hurwitz-determinant test (some 20 s per undamped literal loop): RS at zeta = 0 stays
                         # not determinable here; zero exclusion still decides the damped loops
+  exact_cells: 2000     # the damped loops here take at most 918 cells; at zeta = 0 zero exclusion cannot decide
+                        # (~1e11 cells): 20000 there cost 85 s of a 130 s realbox stage for the same answer
 montecarlo:
   n: 8
   chunks: 2
