@@ -38,6 +38,29 @@ def replicate(cwd, *args):
                           capture_output=True, text=True, timeout=1200)
 
 
+def pytest_configure(config):
+    """In a pytest-xdist worker, one BLAS thread: the workers already use every core, and OpenBLAS threads
+    that wait by spinning would take turns with the other worker's (the subprocess runs keep the default)."""
+    if hasattr(config, "workerinput"):
+        import importlib
+        for name in ("numpy", "scipy.linalg", "slycot"):     # their BLAS libraries: the limit applies to those loaded
+            importlib.import_module(name)
+        from threadpoolctl import threadpool_limits
+        config.stash[_BLAS_LIMIT] = threadpool_limits(1, user_api="blas")
+
+
+_BLAS_LIMIT = pytest.StashKey()
+
+
+def pytest_collection_modifyitems(config, items):
+    """Groups for ``pytest-xdist --dist loadgroup`` (the README's command runs on every core): a module's
+    tests stay on one worker (its module-scoped fixtures are computed once), and every test of the
+    shared fast-configuration run goes to one worker, so that run happens once."""
+    for item in items:
+        group = "fast_run" if "fast_run" in getattr(item, "fixturenames", ()) else item.nodeid.split("::")[0]
+        item.add_marker(pytest.mark.xdist_group(group))
+
+
 @pytest.fixture(scope="session")
 def fast_run(tmp_path_factory):
     """The fast configuration run once in a fresh directory: (path, dry run, real run)."""

@@ -1,7 +1,6 @@
 """replicate diff: matching, worse/better detection, formats, exit codes, baseline."""
 
 import json
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -218,19 +217,8 @@ def test_diff_against_a_git_revision_builds_it_in_a_worktree(fast_run):
     assert after == worktrees                                    # the temporary worktree is gone
 
 
-@pytest.mark.slow
-def test_full_replication_matches_the_committed_baseline(tmp_path):
-    """The full configuration, run from scratch, moves nothing against the committed baseline
-    (strict rule: no status change in either direction, no value beyond its printed digits)."""
-    shutil.copytree(REPO / "config", tmp_path / "config")
-    (tmp_path / "tests" / "baseline").mkdir(parents=True)
-    shutil.copy(REPO / "tests" / "baseline" / "claims.json", tmp_path / "tests" / "baseline" / "claims.json")
-    run = subprocess.run([sys.executable, "-m", "replication.cli", "--cores", "2"], cwd=tmp_path,
-                         capture_output=True, text=True, timeout=1200)
-    assert run.returncode == 0, run.stderr[-3000:]
-    d = subprocess.run([sys.executable, "-m", "replication.cli", "diff", "--baseline", "--changed"], cwd=tmp_path,
-                       capture_output=True, text=True)
-    assert d.returncode == 0, d.stdout[-4000:]
+# The full configuration from scratch against the committed baseline (tests/baseline/claims.json) is
+# a CI gate, not a test: .ci/steps/50-replicate.sh and 60-diff-baseline.sh.
 
 
 def test_a_revision_that_fails_to_build_is_one_line_with_exit_2(tmp_path):

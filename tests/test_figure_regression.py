@@ -37,7 +37,6 @@ def _dk_tolerances(tmp):
     }
 
 
-@pytest.mark.slow
 def test_regenerated_figures_match_the_baseline(fast_run):
     tmp, _, _, _, run = fast_run
     assert run.returncode == 0, run.stderr[-2000:]

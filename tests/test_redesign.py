@@ -164,7 +164,6 @@ def _closed(rec, design, G):
     return control.interconnect([G, K, err], inplist=["r"], outlist=["th", "yt", "tau"])
 
 
-@pytest.mark.slow
 def test_saved_controller_is_what_the_summary_reports(fast_run):
     rec, summary = _record(fast_run)
     assert rec["plant"]["design_modes"] == 2 and rec["plant"]["validation_modes"] == 3
@@ -199,7 +198,6 @@ def test_saved_controller_is_what_the_summary_reports(fast_run):
                                                                abs=1e-9 * 35.0)      # in deg, as the paper
 
 
-@pytest.mark.slow
 def test_certified_margin_holds_by_substitution_and_mu_orders_hold(fast_run):
     rec, summary = _record(fast_run)
     rng = np.random.default_rng(11)
@@ -218,7 +216,6 @@ def test_certified_margin_holds_by_substitution_and_mu_orders_hold(fast_run):
         # number written by the same code; nothing independent of the stage recomputes a mu peak here)
 
 
-@pytest.mark.slow
 def test_published_controllers_on_the_consistent_arm(fast_run):
     rec, summary = _record(fast_run)
     from replication.stages.chain import published_controllers

@@ -268,7 +268,6 @@ def test_the_redesign_section_shows_every_row_and_no_diverging_number():
     assert ctx["controllers"][0]["name"] == "DK design (redesign)"
 
 
-@pytest.mark.slow
 def test_the_shipped_causes_hold_on_a_run(fast_run):
     """On the fast configuration's run every shipped cause can be evaluated from the tables the report reads,
     and the printed weights' incompatibility holds (its bound at omega = 0 is a closed form: 98.9)."""

@@ -87,7 +87,6 @@ def test_help():
     assert r.returncode == 0 and "replicate" in r.stdout
 
 
-@pytest.mark.slow
 def test_workflow_end_to_end(fast_run):
     tmp_path, cfg, dry, results_after_dry_run, run = fast_run
     assert dry.returncode == 0, dry.stderr[-2000:]
@@ -205,7 +204,6 @@ def test_every_rule_script_is_found():
         assert (REPO / "workflow" / "scripts" / f"{s}.py").is_file()
 
 
-@pytest.mark.slow
 def test_rule_code_inputs_are_exactly_what_each_script_imports(fast_run, script_imports):
     """Each rule's Python inputs are its script and exactly the package modules ``modulefinder``
     finds it importing (lazy imports included); its data inputs are the registry, schema and

@@ -9,6 +9,8 @@
 #   bash tools/kernel-check.sh Haswell SkylakeX # default against each of these
 #   bash tools/kernel-check.sh default:1 Prescott:1   # KERNEL:THREADS (OPENBLAS_NUM_THREADS)
 #   CONFIGFILE=config/fast.yaml bash tools/kernel-check.sh
+#   KERNEL_CHECK_DEFAULT=results bash tools/kernel-check.sh   # a results folder already made from scratch
+#                                                             # under the default kernel (CI: step 50)
 #
 # OpenBLAS reads OPENBLAS_CORETYPE when it loads; `python -m threadpoolctl -i numpy` shows which kernel runs.
 # Users of MKL or Accelerate can run the same comparison between any two environments with
@@ -37,7 +39,17 @@ run() {   # run NAME [ENV...]: a full replication from scratch, its results copi
   cp -r results "$out/$name"
 }
 
-run default
+if [ -n "${KERNEL_CHECK_DEFAULT:-}" ]; then
+  [ -f "$KERNEL_CHECK_DEFAULT/claims.csv" ] || {
+    echo "kernel-check: KERNEL_CHECK_DEFAULT: expected a results folder with claims.csv, got ${KERNEL_CHECK_DEFAULT}" >&2
+    exit 2
+  }
+  echo "kernel-check: the default kernel's run is ${KERNEL_CHECK_DEFAULT} (not rerun)" >&2
+  cp -r "$KERNEL_CHECK_DEFAULT" "$out/default"
+  python -m threadpoolctl -i numpy > "$out/default.threadpoolctl.json" 2>/dev/null || true
+else
+  run default
+fi
 status=0
 for k in "${kernels[@]}"; do
   kernel=${k%%:*}
