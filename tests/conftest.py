@@ -55,10 +55,13 @@ _BLAS_LIMIT = pytest.StashKey()
 def pytest_collection_modifyitems(config, items):
     """Groups for ``pytest-xdist --dist loadgroup`` (the README's command runs on every core): a module's
     tests stay on one worker (its module-scoped fixtures are computed once), and every test of the
-    shared fast-configuration run goes to one worker, so that run happens once."""
+    shared fast-configuration run goes to one worker, so that run happens once. Those tests come first,
+    so that the longest group (the run, about a minute and a half) starts at once beside the others."""
+    uses_run = {id(item) for item in items if "fast_run" in getattr(item, "fixturenames", ())}
     for item in items:
-        group = "fast_run" if "fast_run" in getattr(item, "fixturenames", ()) else item.nodeid.split("::")[0]
+        group = "fast_run" if id(item) in uses_run else item.nodeid.split("::")[0]
         item.add_marker(pytest.mark.xdist_group(group))
+    items.sort(key=lambda item: id(item) not in uses_run)           # stable: the order within each part kept
 
 
 @pytest.fixture(scope="session")
