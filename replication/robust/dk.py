@@ -59,6 +59,13 @@ class MusynResult:
         answer). False when it stopped at ``max_iter`` or on a failed K-step before that.
     tol_perf : float
         The relative tolerance of the iterate comparison.
+    gscales : tuple or None
+        ``mixed=True`` only: the G fits used for the best controller (one
+        :class:`replication.robust.dgk.GFit` per block of the split structure, None on complex
+        blocks; None for the first K-step, G = 0).
+    beta : float
+        ``mixed=True`` only: the level the G scalings of the best controller's K-step were normalised
+        at (NaN otherwise).
     """
 
     K: control.StateSpace
@@ -73,6 +80,8 @@ class MusynResult:
     stopped: str = ""
     converged: bool = False
     tol_perf: float = 0.01
+    gscales: tuple = None
+    beta: float = float("nan")
 
 
 def _diag(systems):
@@ -160,7 +169,7 @@ def _kstep(PD, nmeas, ncon, opts):
 
 def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, tol_perf=0.01,
           verbose=True, hinf_options=None, K0=None, d_band=None, mu_method="auto", gamma_backoff=0.01,
-          patience=2):
+          patience=2, mixed=False, g_order_max=4, g_fit_tol=0.05):
     """Mu-synthesis by DK-iteration, like MATLAB's ``musyn``.
 
     Parameters
@@ -210,6 +219,18 @@ def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, 
         Initial controller (like MATLAB's ``musyn(P, K0)``): the first D-scales are fitted to
         F_L(P, K0) instead of starting at 1, and K0 is iteration 0 of the history (kept as the
         result if no iteration improves on it; it must stabilise P's closed loop to count).
+    mixed : bool
+        False (default): real scalars are scaled like complex ones in the K-step (a complex cover;
+        the analysis still treats them as real). True: D,G-K iteration
+        (:func:`replication.robust.dgk.musyn_mixed`): the K-step uses the analysis' G scalings of
+        the real blocks too; repeated real scalars [-k, 0] are allowed (scaled per repetition in the
+        K-step, analysed with the repeated structure); the history gains ``g_order`` and ``beta``
+        columns and the printed table is the "DG-K ITERATION SUMMARY".
+    g_order_max : int
+        ``mixed=True``: highest number of poles of each real block's G fit (default 4).
+    g_fit_tol : float
+        ``mixed=True``: the smallest G fit order whose weighted relative RMS error is at most this
+        is used (default 0.05).
 
     Returns
     -------
@@ -219,6 +240,12 @@ def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, 
         raise ValueError(f"musyn: tol_perf: expected 0 < tol_perf < 1, got {tol_perf}")
     if not (isinstance(patience, (int, np.integer)) and patience >= 1):
         raise ValueError(f"musyn: patience: expected an integer >= 1, got {patience!r}")
+    if mixed:
+        from .dgk import musyn_mixed
+        return musyn_mixed(P, nmeas, ncon, blk, omega, max_iter=max_iter, d_order_max=d_order_max,
+                           g_order_max=g_order_max, fit_tol=fit_tol, g_fit_tol=g_fit_tol, tol_perf=tol_perf,
+                           verbose=verbose, hinf_options=hinf_options, K0=K0, d_band=d_band,
+                           mu_method=mu_method, gamma_backoff=gamma_backoff, patience=patience)
     structure = BlockStructure.from_blk(blk)
     if any(b.is_scalar and b.rows > 1 for b in structure.blocks):
         raise ValueError("musyn: repeated scalar blocks need full D-scales; expected full blocks "
