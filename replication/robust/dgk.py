@@ -194,7 +194,35 @@ def fit_g(omega, target, order, weight=None, band=None, ridge=1e-8):
             err = float(np.sqrt(np.sum((A @ c - sw * target) ** 2) / np.sum(wt)) / scale)
             if best is None or err < best.rms_error:
                 best = GFit(p, c, err)
-    return best
+    if order == 1 or best.rms_error == 0:
+        return best
+    # refine the poles by variable projection, keeping consecutive poles at least a factor e^SEP apart:
+    # log p_1 = q_0, log p_{k+1} = log p_k + SEP + exp(q_k)
+    sep = 0.3
+
+    def poles(q):
+        return np.exp(q[0] + np.r_[0.0, np.cumsum(sep + np.exp(q[1:]))])
+
+    def solve(q):
+        A = sw[:, None] * _g_basis(omega, poles(q))
+        lam = ridge * np.linalg.norm(A, 2) ** 2
+        c = np.linalg.solve(A.T @ A + lam * np.eye(order), A.T @ (sw * target))
+        return c, A @ c - sw * target
+
+    lp = np.log(best.poles)
+    gaps = np.maximum(np.diff(lp) - sep, 1e-3)
+    q0 = np.r_[lp[0], np.log(gaps)]
+    try:
+        r = least_squares(lambda q: solve(q)[1], q0, method="trf", max_nfev=200 * order,
+                          bounds=(np.r_[blo, np.full(order - 1, -10.0)], np.r_[bhi, np.full(order - 1, 3.0)]))
+    except ValueError:
+        return best
+    p = poles(r.x)
+    if p[-1] > np.exp(bhi):
+        return best
+    c, res = solve(r.x)
+    err = float(np.sqrt(np.sum(res ** 2) / np.sum(wt)) / scale)
+    return GFit(p, c, err) if err < best.rms_error else best
 
 
 def optimal_g(Nh, real_channels, g_max=1e3, reg=1e-6):

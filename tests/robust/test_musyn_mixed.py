@@ -1,0 +1,321 @@
+"""musyn(mixed=True), D,G-K iteration, against independent mathematics.
+
+* The K-step's J-spectral factor: Psi~ J Psi = Pi = [[I, -H], [-H~, -I]] on the axis (H = f(s) - f(-s)
+  on the real channels, evaluated from f's closed form), Psi and Psi^-1 stable; and the scattering form:
+  sigma-bar(S * N) = 1 at exactly the scale t of N where the D,G condition
+  lambda_max([tN; I]^H Pi [tN; I]) = 0, and where sigma-bar((tN - H)(I + H^H H)^-1/2) = 1 (three
+  formulas, each bisected on its own).
+* The K-step plant is the scaled condition: F_L(S * P_hat, K)(j omega) equals S(j omega) * Nh(j omega)
+  with Nh built from python-control's closed loop and the rational D-scales' own responses.
+* A SISO loop with a real input-gain uncertainty of +-80 % and a performance block: the exact robust
+  performance of a controller, by brute force over the real gain with python-control closed loops and
+  numpy frequency sweeps: beta_lo = max over x of min(||T_x||, 1 / |x|) is a lower bound of the exact
+  level (robust performance fails for every beta below it). The mixed design's peak mixed mu is
+  certified by its returned scalings, above that lower bound, below the complex-cover design's exact
+  level (its own beta_lo), and robstab on the uncertain closed loop (ureal gain) certifies the
+  stability margin mu implies.
+"""
+
+import control
+import numpy as np
+import pytest
+from scipy.optimize import minimize_scalar
+
+from replication.robust import feedback, freqresp, lft_lower, musyn, mussv, robstab, ureal
+from replication.robust.dgk import (GFit, channels, dg_plant, fit_g, j_spectral_factor, multiplier_q, optimal_g,
+                                    scattering, split_structure, Scalings)
+from replication.robust.structure import BlockStructure
+
+from .conftest import seeded_rss
+
+
+def _resp(A, B, C, D, w):
+    n = A.shape[0]
+    return np.stack([D + C @ np.linalg.solve(1j * wk * np.eye(n) - A, B) for wk in w], axis=-1)
+
+
+def _f_closed_form(f, s):
+    """f(s) = sum_k c_k / (s + p_k) evaluated directly."""
+    return np.sum(f.residues / (s + f.poles))
+
+
+def _bisect(pred, lo=1e-3, hi=1e3, iters=80):
+    """Smallest t in [lo, hi] with pred(t) True (pred monotone), geometric bisection."""
+    assert not pred(lo) and pred(hi)
+    for _ in range(iters):
+        mid = np.sqrt(lo * hi)
+        lo, hi = (lo, mid) if pred(mid) else (mid, hi)
+    return hi
+
+
+NZ, NW = 3, 2
+REAL = [(0, 0), (2, 1)]
+FITS = [GFit(np.array([0.5, 3.0]), np.array([1.0, -4.0]), 0.0), GFit(np.array([1.0]), np.array([2.0]), 0.0)]
+
+
+def _pi(w):
+    H = np.zeros((NZ, NW), dtype=complex)
+    for f, (r, c) in zip(FITS, REAL):
+        H[r, c] = _f_closed_form(f, 1j * w) - _f_closed_form(f, -1j * w)
+    return H, np.block([[np.eye(NZ), -H], [-H.conj().T, -np.eye(NW)]])
+
+
+def test_j_spectral_factor_and_scattering_identity():
+    A, B, C = multiplier_q(FITS, REAL, NZ, NW)
+    Ap, Bp, Cp = j_spectral_factor(A, B, C, NZ, NW)
+    J = np.diag(np.r_[np.ones(NZ), -np.ones(NW)])
+    w = np.r_[0.0, np.logspace(-3, 3, 61)]
+    Psi = _resp(Ap, Bp, Cp, np.eye(NZ + NW), w)
+    for k, wk in enumerate(w):
+        H, Pi = _pi(wk)
+        # H = f(s) - f(-s) is purely imaginary on the axis: H(j w) = 2 j Im f(j w)
+        assert np.allclose(H.real, 0, atol=1e-14)
+        assert np.allclose(Psi[..., k].conj().T @ J @ Psi[..., k], Pi, rtol=0, atol=1e-10 * np.abs(Pi).max())
+    assert np.all(np.linalg.eigvals(Ap).real < 0)                       # Psi stable
+    assert np.all(np.linalg.eigvals(Ap - Bp @ Cp).real < 0)             # Psi^-1 stable (D = I)
+    AS, BS, CS, DS = scattering(Ap, Bp, Cp, NZ, NW)
+    assert np.all(np.linalg.eigvals(AS).real < 0)
+    rng = np.random.default_rng(1)
+    for wk in (0.0, 0.2, 1.0, 4.0):
+        H, Pi = _pi(wk)
+        Sw = _resp(AS, BS, CS, DS, [wk])[..., 0]
+        S11, S12, S21, S22 = Sw[:NZ, :NZ], Sw[:NZ, NZ:], Sw[NZ:, :NZ], Sw[NZ:, NZ:]
+        ev, V = np.linalg.eigh(np.eye(NW) + H.conj().T @ H)
+        Wi = V @ np.diag(ev ** -0.5) @ V.conj().T
+        for _ in range(3):
+            N = rng.standard_normal((NZ, NW)) + 1j * rng.standard_normal((NZ, NW))
+
+            def scat(t, N=N):
+                T = S11 @ (t * N) @ np.linalg.solve(np.eye(NW) - S21 @ (t * N), S22) + S12
+                return np.linalg.svd(T, compute_uv=False)[0] >= 1
+
+            def quad(t, N=N):
+                G = np.vstack([t * N, np.eye(NW)])
+                return np.linalg.eigvalsh(G.conj().T @ Pi @ G)[-1] >= 0
+
+            def square(t, N=N):
+                return np.linalg.svd((t * N - H) @ Wi, compute_uv=False)[0] >= 1
+
+            # sigma-bar(S * N) >= 1 is not monotone in t beyond the first crossing in general, but the
+            # three conditions are the same set: compare their first crossings and a scan
+            ts = np.logspace(-2, 2, 200)
+            flags = np.array([[f(t) for t in ts] for f in (scat, quad, square)])
+            assert (flags == flags[1]).all()
+            t_quad = _bisect(quad, 1e-2, ts[np.argmax(flags[1])])
+            t_scat = _bisect(scat, 1e-2, ts[np.argmax(flags[1])])
+            t_sq = _bisect(square, 1e-2, ts[np.argmax(flags[1])])
+            assert t_scat == pytest.approx(t_quad, rel=1e-9) and t_sq == pytest.approx(t_quad, rel=1e-9)
+
+
+def test_fit_g_recovers_a_known_imaginary_part():
+    """Im f(j w) of a known f with two separated poles: the fit of that order reproduces it (its
+    poles on a log-spaced grid need not be f's, so only the values are compared)."""
+    true = GFit(np.array([0.3, 5.0]), np.array([2.0, -7.0]), 0.0)
+    w = np.logspace(-3, 3, 200)
+    target = np.array([_f_closed_form(true, 1j * wk).imag for wk in w])
+    fit = fit_g(w, target, 4)
+    assert fit.rms_error < 1e-2
+    assert np.all(fit.poles > 0)
+    got = fit.imag(w)
+    assert np.max(np.abs(got - target)) < 0.05 * np.max(np.abs(target))
+
+
+def test_optimal_g_scalar_closed_form():
+    """For a scalar Nh = m, phi(g)^2 = |m - j g|^2 / (1 + g^2); with m = x + j y the minimiser solves
+    d/dg = 0: y g^2 + (1 - |m|^2) g - y = 0 (the root of smaller phi)."""
+    ms = np.array([0.5 + 2j, -0.3 + 0.8j, 2.0 - 1.5j, 0.2 + 0.0j])
+    g, phi = optimal_g(ms[None, None, :], [(0, 0)], reg=0.0)
+    for m, gk, pk in zip(ms, g[0], phi):
+        y, a = m.imag, abs(m) ** 2
+        roots = np.roots([y, 1 - a, -y]) if y != 0 else np.array([0.0])
+        vals = [np.sqrt(abs(m - 1j * r) ** 2 / (1 + r ** 2)) for r in roots.real]
+        assert pk == pytest.approx(min(vals), rel=1e-6)
+        assert gk == pytest.approx(roots.real[int(np.argmin(vals))], rel=1e-4, abs=1e-6)
+
+
+def test_kstep_plant_is_the_scaled_condition():
+    """F_L(S * P_hat, K) on the axis equals S * Nh with Nh = D_L F_L(P, K) D_R^-1 / beta built from
+    python-control's lft and the rational D's own frequency responses (not dg_plant's realisation)."""
+    blk = [[-1, 0], [1, 2]]
+    P = rp_plant_real()
+    K = control.ss(control.tf([2.0, 1.0], [1.0, 0.5]))
+    split = BlockStructure.from_blk(blk)
+    d0 = control.tf([1.0, 2.0], [1.0, 0.5])
+    one = control.tf([1.0], [1.0])
+    f = GFit(np.array([0.4, 2.0]), np.array([0.3, -0.5]), 0.0)
+    beta = 1.3
+    sc = Scalings((d0, one), (f, None), beta)
+    Pk = dg_plant(P, sc, split, 1, 1)
+    CLk = lft_lower(Pk, control.ss(K), 1, 1)
+    CL = control.ss(P).lft(control.ss(K), nu=1, ny=1)     # python-control's lft, u = K y
+    nz, nw = 3, 2
+    A, B, C = multiplier_q([f], [(0, 0)], nz, nw)
+    S = scattering(*j_spectral_factor(A, B, C, nz, nw), nz, nw)
+    for wk in (0.05, 0.5, 2.0, 20.0):
+        s = 1j * wk
+        N = np.asarray(CL(s)).reshape(nz, nw)
+        dl = np.array([d0(s), 1, 1]).astype(complex)
+        dr = np.array([d0(s), 1]).astype(complex)
+        Nh = (dl[:, None] * N / dr[None, :]) / beta
+        Sw = _resp(*S, [wk])[..., 0]
+        S11, S12, S21, S22 = Sw[:nz, :nz], Sw[:nz, nz:], Sw[nz:, :nz], Sw[nz:, nz:]
+        T = S11 @ Nh @ np.linalg.solve(np.eye(nw) - S21 @ Nh, S22) + S12
+        assert np.allclose(freqresp(CLk, [wk])[..., 0], T, rtol=1e-8, atol=1e-10)
+
+
+# ------------------------------------------------------------------------------------------------
+# the real-gain problem
+
+R_GAIN = 0.8
+G0 = control.tf([4.0], [1.0, 3.0, 2.0])
+WP = control.tf([0.5, 1.0], [1.0, 1e-3])
+WU = control.tf([0.1], [1.0])
+BLK = [[-1, 0], [1, 2]]
+OMEGA = np.logspace(-3, 3, 120)
+
+
+def rp_plant_real(r=R_GAIN):
+    """Inputs [w_delta, d, u], outputs [z_delta, z_p, z_u, y]: u_g = u + w_delta, z_delta = r u (so
+    u_g = (1 + r delta) u: the input gain k in [1 - r, 1 + r]), y_p = G0 u_g + d, z_p = W_P y_p,
+    z_u = W_U u, y = -y_p."""
+    G, Wp, Wu = control.ss(G0), control.ss(WP), control.ss(WU)
+    parts = [control.ss(G.A, G.B, G.C, G.D, inputs=["ug"], outputs=["yg"]),
+             control.summing_junction(["u", "wd"], "ug"),
+             control.summing_junction(["yg", "d"], "yp"),
+             control.ss([], [], [], [[r]], inputs=["u"], outputs=["zd"]),
+             control.ss(Wp.A, Wp.B, Wp.C, Wp.D, inputs=["yp"], outputs=["zp"]),
+             control.ss(Wu.A, Wu.B, Wu.C, Wu.D, inputs=["u"], outputs=["zu"]),
+             control.ss([], [], [], [[-1.0]], inputs=["yp"], outputs=["y"])]
+    P = control.interconnect(parts, inputs=["wd", "d", "u"], outputs=["zd", "zp", "zu", "y"])
+    return control.ss(P.A, P.B, P.C, P.D)
+
+
+BRUTE_W = np.r_[0.0, np.logspace(-6, 5, 20000)]
+
+
+def _tf_resp(sys, w):
+    """Frequency response of a SISO system from its transfer-function polynomials (numpy polyval)."""
+    t = control.tf(sys)
+    num, den = np.squeeze(t.num[0][0]), np.squeeze(t.den[0][0])
+    return np.polyval(np.atleast_1d(num), 1j * w) / np.polyval(np.atleast_1d(den), 1j * w)
+
+
+def _perf_norm(K, x):
+    """A lower bound of ||T_x||_inf (numpy sweep incl. omega = 0 and the D limit) of
+    T_x = [W_P S; -W_U K S], S = 1 / (1 + k G0 K), k = 1 + r x; inf when the loop is unstable (roots
+    of the characteristic polynomial den_G den_K + k num_G num_K). Polynomials of python-control's
+    transfer functions and numpy, no code of the package."""
+    k = 1 + R_GAIN * x
+    Kt = control.tf(K)
+    nk, dk = np.atleast_1d(np.squeeze(Kt.num[0][0])), np.atleast_1d(np.squeeze(Kt.den[0][0]))
+    ng, dg = np.atleast_1d(np.squeeze(G0.num[0][0])), np.atleast_1d(np.squeeze(G0.den[0][0]))
+    char = np.polyadd(np.polymul(dg, dk), k * np.polymul(ng, nk))
+    if np.max(np.roots(char).real) >= 0:
+        return np.inf
+    g, kk, wp, wu = (_tf_resp(s, BRUTE_W) for s in (G0, K, WP, WU))
+    S = 1.0 / (1.0 + k * g * kk)
+    sig = np.abs(S) * np.sqrt(np.abs(wp) ** 2 + np.abs(wu * kk) ** 2)
+    return float(np.max(sig))
+
+
+def exact_rp_lower(K, n=41):
+    """beta_lo = max over x of min(||T_x||, 1 / |x|): for beta < beta_lo some |x| < 1 / beta has
+    ||T_x|| > beta (or an unstable loop), so robust performance at level beta fails: a lower bound of
+    the exact robust-performance level (the peak of exact mixed mu). Grid over x in [-1.5, 1.5], then a
+    bounded search around the best point."""
+    def value(x):
+        return min(_perf_norm(K, x), 1 / abs(x) if x != 0 else np.inf)
+    xs = np.linspace(-1.5, 1.5, n)
+    vals = np.array([value(x) for x in xs])
+    k = int(np.argmax(vals))
+    r = minimize_scalar(lambda x: -value(x), bounds=(xs[max(k - 1, 0)], xs[min(k + 1, n - 1)]), method="bounded",
+                        options={"xatol": 1e-6})
+    return max(float(vals[k]), float(-r.fun))
+
+
+@pytest.fixture(scope="module")
+def designs():
+    P = rp_plant_real()
+    cover = musyn(P, 1, 1, BLK, OMEGA, mixed=False, max_iter=6, verbose=False)
+    mixed = musyn(P, 1, 1, BLK, OMEGA, mixed=True, max_iter=6, verbose=False)
+    return P, cover, mixed
+
+
+def test_mixed_design_history_and_table(capsys):
+    P = rp_plant_real()
+    r = musyn(P, 1, 1, BLK, OMEGA, mixed=True, max_iter=2, verbose=True)
+    out = capsys.readouterr().out
+    assert out.splitlines()[0] == "DG-K ITERATION SUMMARY"
+    assert out.count("\n") == len(r.history) + 2
+    assert list(r.history.columns) == ["iteration", "gamma", "peak_mu", "peak_omega", "d_order", "g_order",
+                                       "k_order", "beta", "seconds"]
+    # the first K-step has no scalings yet: the plain H-infinity design, no G
+    assert r.history["g_order"].iloc[0] == 0 and r.history["d_order"].iloc[0] == 0
+
+
+def test_mixed_peak_is_certified_by_its_scalings(designs):
+    P, _, r = designs
+    CL = lft_lower(P, r.K, 1, 1)
+    assert np.max(np.linalg.eigvals(CL.A).real) < 0
+    M = freqresp(CL, r.omega)
+    # recompute the certificate M^H D M + j (G M - M^H G) - upper^2 D <= 0 from the returned X, G
+    st = BlockStructure.from_blk(BLK)
+    Ms = st.pad(np.moveaxis(M, -1, 0))
+    for k in range(r.omega.size):
+        X, G, up = r.mu.D[..., k], r.mu.G[..., k], r.mu.upper[k]
+        D = X.conj().T @ X
+        L = Ms[k].conj().T @ D @ Ms[k] + 1j * (G @ Ms[k] - Ms[k].conj().T @ G) - up ** 2 * D
+        L = 0.5 * (L + L.conj().T)
+        scale = np.linalg.norm(Ms[k], 2) ** 2 * np.linalg.norm(D, 2) + 2 * np.linalg.norm(G, 2) * np.linalg.norm(Ms[k], 2)
+        assert np.linalg.eigvalsh(L)[-1] <= 1e-9 * scale
+    assert r.peak_mu >= np.max(r.mu.upper) * (1 - 1e-12)
+    # a different upper-bound method (general D/G) at the peak frequency agrees
+    at = mussv(freqresp(CL, [r.peak_omega])[..., 0] if np.isfinite(r.peak_omega) and r.peak_omega > 0
+               else freqresp(CL, [0.0])[..., 0], BLK, method="dg", lower=False).upper
+    assert at <= r.peak_mu * (1 + 1e-3)
+
+
+def test_mixed_beats_the_complex_cover_in_exact_robust_performance(designs):
+    P, cover, mixed = designs
+    lo_mixed = exact_rp_lower(mixed.K)
+    lo_cover = exact_rp_lower(cover.K)
+    # the mu upper bound is an upper bound of the exact level (validity)
+    assert mixed.peak_mu >= lo_mixed * (1 - 1e-6)
+    assert cover.peak_mu >= lo_cover * (1 - 1e-6)
+    # the D,G-K design is better by the analysed mixed mu, and by the exact level: its certified
+    # upper bound lies below the complex-cover controller's brute-force lower bound
+    assert mixed.peak_mu < 0.9 * cover.peak_mu
+    assert mixed.peak_mu < lo_cover
+    # measured: the bound is tight on this one-real, one-complex structure
+    assert mixed.peak_mu <= lo_mixed * 1.02
+
+
+def test_robstab_confirms_the_margin_mu_implies(designs):
+    """Robust performance at level beta implies robust stability for |delta| <= 1 / beta: robstab on
+    the uncertain closed loop (ureal gain k in [1 - r, 1 + r]) certifies at least that margin."""
+    _, _, r = designs
+    k = ureal("k", 1.0, plusminus=R_GAIN)
+    L = k * control.ss(G0) * control.ss(r.K)
+    res = robstab(feedback(L, 1.0))
+    assert res.margin[0] >= (1 / r.peak_mu) * (1 - 1e-3)
+    # and by substitution at the ends of that margin the loop is stable (python-control)
+    for x in (-1 / r.peak_mu, 1 / r.peak_mu):
+        assert _perf_norm(r.K, x) < np.inf
+
+
+def test_bad_inputs():
+    P = rp_plant_real()
+    with pytest.raises(ValueError, match=r"block 0 is a complex scalar repeated 2 times"):
+        musyn(seeded_rss(3, 2, 4, 4), 1, 1, [[2, 0], [1, 1]], OMEGA, mixed=True, verbose=False)
+    with pytest.raises(ValueError, match="blk describes N of shape"):
+        musyn(P, 1, 1, [[-1, 0], [1, 1]], OMEGA, mixed=True, verbose=False)
+    with pytest.raises(ValueError, match="g_order_max"):
+        musyn(P, 1, 1, BLK, OMEGA, mixed=True, g_order_max=-1, verbose=False)
+    with pytest.raises(ValueError, match="tol_perf"):
+        musyn(P, 1, 1, BLK, OMEGA, mixed=True, tol_perf=0, verbose=False)
+
+
+def test_split_structure():
+    st, split, owner = split_structure([[-2, 0], [1, 1], [2, 3]])
+    assert split.tolist() == [[-1, 0], [-1, 0], [1, 0], [2, 3]] and owner == [0, 0, 1, 2]
+    assert BlockStructure.from_blk(split).m_shape == st.m_shape
