@@ -588,6 +588,7 @@ def musyn_mixed(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, g_order_
         # next scalings from the best iterate's analysis when this one was unstable
         src_K, src_CL, src_mu, src_peak = (K, CL, mu, peak) if stable else (
             (best[2], best[3], best[4], best[0]) if best else (None, None, None, None))
+
         if src_CL is None:
             stopped = f"iteration {it}: the K-step controller does not stabilise F_L(P, K)"
             break

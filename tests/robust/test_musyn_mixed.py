@@ -19,6 +19,7 @@
 import control
 import numpy as np
 import pytest
+import slycot
 from scipy.optimize import minimize_scalar
 
 from replication.robust import feedback, freqresp, lft_lower, musyn, mussv, robstab, ureal
@@ -233,6 +234,37 @@ def exact_rp_lower(K, n=41):
     return max(float(vals[k]), float(-r.fun))
 
 
+def _fixed_gain_plant(k):
+    """The performance problem at one input gain k (no uncertainty channel): inputs [d, u], outputs
+    [z_p, z_u, y]."""
+    G, Wp, Wu = control.ss(k * G0), control.ss(WP), control.ss(WU)
+    parts = [control.ss(G.A, G.B, G.C, G.D, inputs=["u"], outputs=["yg"]),
+             control.summing_junction(["yg", "d"], "yp"),
+             control.ss(Wp.A, Wp.B, Wp.C, Wp.D, inputs=["yp"], outputs=["zp"]),
+             control.ss(Wu.A, Wu.B, Wu.C, Wu.D, inputs=["u"], outputs=["zu"]),
+             control.ss([], [], [], [[-1.0]], inputs=["yp"], outputs=["y"])]
+    P = control.interconnect(parts, inputs=["d", "u"], outputs=["zp", "zu", "y"])
+    return control.ss(P.A, P.B, P.C, P.D)
+
+
+def optimum_lower_bound():
+    """A lower bound of min over K of the exact robust-performance level: for every K and x,
+    beta(K) >= min(||T_x(K)||, 1 / |x|) >= min(gamma_opt(x), 1 / |x|), gamma_opt(x) the H-infinity
+    optimum of the fixed-gain plant (SLICOT SB10AD, not the package's hinfsyn; its gamma lies within
+    gtol = 1e-6 above the optimum, hence the factor 1 - 1e-5). gamma_opt rises as the gain k = 1 + r x
+    falls, so the best x < 0 is where gamma_opt(x) = 1 / |x|: bisected."""
+    def gopt(x):
+        P = _fixed_gain_plant(1 + R_GAIN * x)
+        return slycot.sb10ad(P.nstates, P.ninputs, P.noutputs, 1, 1, 100.0, P.A, P.B, P.C, P.D, job=1,
+                             gtol=1e-6)[0] * (1 - 1e-5)
+    lo, hi = -1.0 / R_GAIN * 0.999, -0.5            # gamma_opt(lo) > 1 / |lo| (k near 0), < at hi
+    assert gopt(lo) > 1 / abs(lo) and gopt(hi) < 1 / abs(hi)
+    for _ in range(30):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if gopt(mid) > 1 / abs(mid) else (lo, mid)
+    return max(min(gopt(x), 1 / abs(x)) for x in (lo, hi))
+
+
 @pytest.fixture(scope="module")
 def designs():
     P = rp_plant_real()
@@ -288,6 +320,17 @@ def test_mixed_beats_the_complex_cover_in_exact_robust_performance(designs):
     assert mixed.peak_mu < lo_cover
     # measured: the bound is tight on this one-real, one-complex structure
     assert mixed.peak_mu <= lo_mixed * 1.02
+
+
+def test_mixed_design_is_within_a_bracket_of_the_optimum(designs):
+    """optimum_lower_bound <= min_K beta(K) <= beta(K_mixed) <= peak mu (K_mixed): the design's
+    distance from the optimum is at most the measured ratio (6 iterations; see the benchmark for
+    longer runs); the complex-cover design lies far outside it."""
+    _, cover, mixed = designs
+    lb = optimum_lower_bound()
+    assert lb <= exact_rp_lower(mixed.K) * (1 + 1e-9)
+    assert mixed.peak_mu <= 1.2 * lb
+    assert cover.peak_mu >= 1.4 * lb
 
 
 def test_robstab_confirms_the_margin_mu_implies(designs):
