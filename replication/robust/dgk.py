@@ -2,8 +2,11 @@
 
 Young ("Controller design for mixed uncertainty", 1995/96), MATLAB ``musyn``'s MixedMU. Each
 iteration: K-step (H-infinity synthesis on a plant that turns the D,G condition into an H-infinity
-condition), mixed-mu analysis of the TRUE closed loop N = F_L(P, K) (real blocks real), fit of the
-analysis' D and G scalings by rational functions, new K-step plant.
+condition), mixed-mu analysis of the TRUE closed loop N = F_L(P, K) (real blocks real, ``mu_peak``;
+an iterate counts only by that analysed peak, and only when N is stable), fit of the scalings by
+rational functions at the level beta = that peak, new K-step plant. The iterate selection is
+:func:`replication.robust.musyn`'s (``tol_perf``, ``patience``, best iterate kept, ``K0``, a failed K-step
+keeps the best so far).
 
 The K-step condition
 --------------------
@@ -17,10 +20,15 @@ Nh^H Nh + j (Gh Nh - Nh^H Gh) <= I, i.e. (completing the square)
     (Nh - H)^H (Nh - H) <= I + H^H H,    H = j Gh  (an nz x nw matrix, non-zero on the real channels),
 
 i.e. [Nh; I]^H Pi [Nh; I] <= 0 with Pi = [[I, -H], [-H^H, -I]]. For the K-step, D is fitted per block
-by a stable minimum-phase scalar d_i(s) (:func:`~replication.robust.fitmag.fit_magnitude`) and, per
-real channel, jGh(omega) by the para-skew H(s) = f(s) - f(-s), f strictly proper and stable with real
-poles: H(j omega) = 2 j Im f(j omega), so Im f(j omega) ~ Gh(omega) / 2, a linear least-squares problem
-in f's residues for fixed poles (poles refined by variable projection).
+by a stable minimum-phase scalar d_i(s) (:func:`~replication.robust.fitmag.fit_magnitude`, to the
+magnitudes |x_i| of the analysis' scalings, as in complex DK; a repeated real scalar is split into
+independent scalars for the scalings, a cover, so its D and G are diagonal: conservative but valid,
+the analysis keeps the repeated structure). Then, with the rational D fixed, Gh(omega) is re-optimised
+per frequency for the scaled closed loop Nh of the current controller (:func:`optimal_g`: min over real
+diagonal Gh of sigma-bar((Nh - j Gh)(I + Gh^2)^-1/2)), so that D and G match each other, and per real
+channel j Gh(omega) is fitted by the para-skew H(s) = f(s) - f(-s), f strictly proper and stable with
+real poles: H(j omega) = 2 j Im f(j omega), so Im f(j omega) ~ Gh(omega) / 2, a linear least-squares
+problem in f's residues for fixed poles (poles refined by variable projection, kept apart).
 
 Then Pi = J + Q + Q~ with J = diag(I_nz, -I_nw) and Q = [[0, -F], [F^T, 0]] stable (F the nz x nw
 embedding of the f_i). With Q = C (sI - A)^-1 B, the stabilising solution X of the indefinite Riccati
@@ -44,7 +52,7 @@ import pandas as pd
 import scipy.linalg
 from scipy.optimize import least_squares
 
-from .fitmag import fit_magnitude
+from .dk import MusynResult, _analyse, _dstep, _kstep, _scaled_plant
 from .hinf import HinfError
 from .lti import freqresp, is_stable, ssdata
 from .mu import mussv
@@ -318,7 +326,8 @@ def stabilising_riccati(A, B, C, J):
     ------
     DGKError
         If the Hamiltonian has eigenvalues on the imaginary axis (to 1e-9 relative), U1 is
-        singular (to a condition number of 1e12), or the residual exceeds 1e-8 relative.
+        singular (to a condition number of 1e12), or the residual exceeds 1e-6 relative (a K-step plant
+        is only a candidate: its controller counts by the analysis of the true closed loop).
     """
     n = A.shape[0]
     Ah = A - B @ J @ C
@@ -336,7 +345,7 @@ def stabilising_riccati(A, B, C, J):
     X = 0.5 * (X + X.T)
     res = A.T @ X + X @ A - (X @ B + C.T) @ J @ (B.T @ X + C)
     size = max(1.0, np.linalg.norm(A, 1) * np.linalg.norm(X, 1) + np.linalg.norm(X @ B + C.T, 1) ** 2)
-    if np.linalg.norm(res, 1) > 1e-8 * size:
+    if np.linalg.norm(res, 1) > 1e-6 * size:
         raise DGKError(f"J-spectral factor: Riccati residual {np.linalg.norm(res, 1) / size:.3g} (relative)")
     return X
 
@@ -446,10 +455,19 @@ def identity_scalings(split):
 
 
 def dg_plant(P, scalings, split, nmeas, ncon):
-    """The K-step plant S * P_hat of the module docstring (inputs [b; u], outputs [a; y]):
-    ||F_L(S * P_hat, K)||_inf <= 1 iff the fitted D,G condition holds at level beta for F_L(P, K)
-    on the whole axis (with the rational scalings)."""
-    from .dk import _scaled_plant               # late import: dk imports this module
+    """The K-step plant S * P_hat of the module docstring (inputs [b; u], outputs [a; y]).
+
+    On the axis F_L(S * P_hat, K) = S * Nh, Nh = D_L F_L(P, K) D_R^-1 / beta with the rational D's, and
+    sigma-bar(S * Nh) <= 1 exactly where [Nh; I]^H Pi [Nh; I] <= 0 with the rational H (where that holds,
+    Psi_21 Nh + Psi_22 is invertible: b = 0 forces a = 0 and so v = 0). Stability of F_L(P, K) is not
+    implied by the K-step's internal stability (S closes a loop around Nh): :func:`musyn_mixed` checks it
+    on the analysed closed loop.
+
+    Raises
+    ------
+    DGKError
+        Where the J-spectral factor or a stable scattering form does not exist.
+    """
     PD = _scaled_plant(P, list(scalings.dscales), split, nmeas, ncon)
     A, B, C, D = ssdata(PD)
     nz, nw = split.m_shape
@@ -481,7 +499,6 @@ def dg_step(P, K, mu, split, omega, beta, nmeas, ncon, d_order_max, g_order_max,
     -------
     (Scalings, phi) : phi (F,) the frequency-wise value of the fitted-D, optimal-G condition.
     """
-    from .dk import _dstep
     from .lti import lft_lower
     dscales = _dstep(mu, split, omega, d_order_max, fit_tol, band)
     plain = Scalings(tuple(dscales), tuple(None for _ in split.blocks), float(beta))
@@ -508,7 +525,6 @@ def musyn_mixed(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, g_order_
                 g_fit_tol=0.05, tol_perf=0.01, verbose=True, hinf_options=None, K0=None, d_band=None,
                 mu_method="auto", gamma_backoff=0.01, patience=2):
     """D,G-K iteration (see :func:`replication.robust.musyn` with ``mixed=True``)."""
-    from .dk import MusynResult, _analyse, _kstep
     structure, split_blk, _owner = split_structure(blk)
     split = BlockStructure.from_blk(split_blk)
     repeated = len(split.blocks) != len(structure.blocks)
