@@ -362,3 +362,80 @@ def test_split_structure():
     st, split, owner = split_structure([[-2, 0], [1, 1], [2, 3]])
     assert split.tolist() == [[-1, 0], [-1, 0], [1, 0], [2, 3]] and owner == [0, 0, 1, 2]
     assert BlockStructure.from_blk(split).m_shape == st.m_shape
+
+
+# ------------------------------------------------------------------------------------------------
+# a repeated real scalar: one gain k in [1 - r, 1 + r] at the actuator and at the sensor
+
+R_REP = 0.6
+OMEGA_REP = np.logspace(-3, 3, 40)
+
+
+def rp_plant_repeated(r=R_REP):
+    """Inputs [w_1, w_2, d, u], outputs [z_1, z_2, z_p, z_u, y]: u_g = u + w_1, z_1 = r u; y_m = y_p + w_2,
+    z_2 = r y_p (so u_g = k u and y_m = k y_p with k = 1 + r delta, delta repeated twice)."""
+    G, Wp, Wu = control.ss(G0), control.ss(WP), control.ss(WU)
+    parts = [control.ss(G.A, G.B, G.C, G.D, inputs=["ug"], outputs=["yg"]),
+             control.summing_junction(["u", "w1"], "ug"),
+             control.summing_junction(["yg", "d"], "yp"),
+             control.summing_junction(["yp", "w2"], "ym"),
+             control.ss([], [], [], [[r]], inputs=["u"], outputs=["z1"]),
+             control.ss([], [], [], [[r]], inputs=["yp"], outputs=["z2"]),
+             control.ss(Wp.A, Wp.B, Wp.C, Wp.D, inputs=["yp"], outputs=["zp"]),
+             control.ss(Wu.A, Wu.B, Wu.C, Wu.D, inputs=["u"], outputs=["zu"]),
+             control.ss([], [], [], [[-1.0]], inputs=["ym"], outputs=["y"])]
+    P = control.interconnect(parts, inputs=["w1", "w2", "d", "u"], outputs=["z1", "z2", "zp", "zu", "y"])
+    return control.ss(P.A, P.B, P.C, P.D)
+
+
+def _perf_norm_repeated(K, x):
+    """As :func:`_perf_norm` with the gain k = 1 + R_REP x at both places: S = 1 / (1 + k^2 G0 K),
+    T = [W_P S; -k W_U K S]."""
+    k = 1 + R_REP * x
+    Kt = control.tf(K)
+    nk, dk = np.atleast_1d(np.squeeze(Kt.num[0][0])), np.atleast_1d(np.squeeze(Kt.den[0][0]))
+    ng, dg = np.atleast_1d(np.squeeze(G0.num[0][0])), np.atleast_1d(np.squeeze(G0.den[0][0]))
+    if np.max(np.roots(np.polyadd(np.polymul(dg, dk), k * k * np.polymul(ng, nk))).real) >= 0:
+        return np.inf
+    g, kk, wp, wu = (_tf_resp(s, BRUTE_W) for s in (G0, K, WP, WU))
+    S = 1.0 / (1.0 + k * k * g * kk)
+    return float(np.max(np.abs(S) * np.sqrt(np.abs(wp) ** 2 + np.abs(k * wu * kk) ** 2)))
+
+
+def test_repeated_real_scalar():
+    """[-2, 0]: the K-step scales the two repetitions independently (a cover), the analysis keeps the
+    repeated structure. The returned peak is an upper bound of the exact robust-performance level
+    (brute force over the one real gain), below the first (unscaled H-infinity) iterate's, and robstab
+    certifies the stability margin it implies."""
+    P = rp_plant_repeated()
+    blk = [[-2, 0], [1, 2]]
+    r = musyn(P, 1, 1, blk, OMEGA_REP, mixed=True, max_iter=2, verbose=False)
+    assert len(r.history) == 2 and r.history["g_order"].iloc[1] > 0
+    assert r.peak_mu < r.history["peak_mu"].iloc[0] * (1 - r.tol_perf)
+    xs = np.linspace(-1 / R_REP * 0.99, 1 / R_REP * 0.99, 61)
+    lo = max(min(_perf_norm_repeated(r.K, x), 1 / abs(x) if x else np.inf) for x in xs)
+    assert r.peak_mu >= lo * (1 - 1e-6)
+    k = ureal("k", 1.0, plusminus=R_REP)
+    L = k * k * control.ss(G0) * control.ss(r.K)
+    res = robstab(feedback(L, 1.0))
+    assert res.margin[0] >= (1 / r.peak_mu) * (1 - 1e-3)
+
+
+def test_k0_warm_start_and_failed_kstep_keep_the_best(designs, monkeypatch):
+    """K0 is iteration 0 (analysed like any iterate: the same peak as when it was returned); a K-step
+    that fails after it (here: the J-spectral factor refused) stops the loop and keeps K0."""
+    from replication.robust import dgk
+    P, _, mixed = designs
+    calls = []
+
+    def refuse(*args, **kwargs):
+        calls.append(1)
+        raise dgk.DGKError("refused for the test")
+    monkeypatch.setattr(dgk, "j_spectral_factor", refuse)
+    r = musyn(P, 1, 1, BLK, OMEGA, mixed=True, K0=mixed.K, max_iter=3, verbose=False)
+    assert calls == [1]
+    assert list(r.history["iteration"]) == [0]
+    assert r.history["peak_mu"].iloc[0] == pytest.approx(mixed.peak_mu, rel=1e-9)
+    assert r.best_iteration == 0 and np.allclose(r.K.A, mixed.K.A) and r.peak_mu == r.history["peak_mu"].iloc[0]
+    assert r.stopped.startswith("iteration 1: K-step failed (refused for the test)")
+    assert not r.converged
