@@ -109,23 +109,6 @@ def channels(structure):
 
 
 # ---------------------------------------------------------------------------------------------
-# scaling data from a mixed-mu sweep
-
-def scaling_data(mu, structure):
-    """(d, g) per block of an (unrepeated) structure from a mussv sweep: d_i = |x_i| / |x_last|
-    (F,) and g_i = G_ii / |x_i|^2 (F,) for real blocks (0 for complex ones), so that
-    Gh_i = g_i / beta. Both invariant to the certificate's overall scale."""
-    X, G = mu.D, mu.G
-    d, g = [], []
-    for s, b in zip(structure.slices(), structure.blocks):
-        x = np.abs(X[s.start, s.start, :])
-        d.append(x)
-        g.append(np.real(G[s.start, s.start, :]) / x ** 2 if b.kind == "real" else np.zeros_like(x))
-    d = np.array(d)
-    return d / d[-1], np.array(g)
-
-
-# ---------------------------------------------------------------------------------------------
 # G fit: Im f(j omega) ~ target, f = sum_k c_k / (s + p_k)
 
 @dataclass(frozen=True)

@@ -439,3 +439,18 @@ def test_k0_warm_start_and_failed_kstep_keep_the_best(designs, monkeypatch):
     assert r.best_iteration == 0 and np.allclose(r.K.A, mixed.K.A) and r.peak_mu == r.history["peak_mu"].iloc[0]
     assert r.stopped.startswith("iteration 1: K-step failed (refused for the test)")
     assert not r.converged
+
+
+def test_without_real_blocks_dgk_is_dk():
+    """No real block: G = 0, the K-step plant is the D-scaled plant divided by beta (the same H-infinity
+    problem, gamma scaled by 1 / beta), so the first two iterates are complex DK's to rounding."""
+    from .conftest import rp_plant
+    P = rp_plant()
+    W = np.logspace(-3, 3, 160)
+    dk = musyn(P, 1, 1, [[1, 1], [1, 2]], W, max_iter=2, verbose=False)
+    dg = musyn(P, 1, 1, [[1, 1], [1, 2]], W, max_iter=2, mixed=True, verbose=False)
+    assert np.allclose(dg.history["peak_mu"], dk.history["peak_mu"], rtol=1e-4)
+    assert (dg.history["g_order"] == 0).all()
+    # the second K-step's gamma is DK's divided by the level beta = the first iterate's peak
+    assert dg.history["gamma"].iloc[1] == pytest.approx(dk.history["gamma"].iloc[1] / dk.history["peak_mu"].iloc[0],
+                                                        rel=1e-3)
