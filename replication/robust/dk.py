@@ -62,7 +62,7 @@ class MusynResult:
     gscales : tuple or None
         ``mixed=True`` only: the G fits used for the best controller (one
         :class:`replication.robust.dgk.GFit` per block of the split structure, None on complex
-        blocks; None for the first K-step, G = 0).
+        blocks, and all None for the first K-step, where G = 0); None with ``mixed=False``.
     beta : float
         ``mixed=True`` only: the level the G scalings of the best controller's K-step were normalised
         at (NaN otherwise).
@@ -181,7 +181,8 @@ def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, 
     blk : array_like
         MATLAB BlockStructure of Delta (uncertainty and performance blocks, in
         the order of N's inputs and outputs). Full blocks and unrepeated scalars;
-        real scalars are scaled like complex ones in the K-step.
+        real scalars are scaled like complex ones in the K-step (``mixed=False``; with ``mixed=True``
+        real scalars may be repeated and get G scalings, see ``mixed``).
     omega : array_like
         Grid [rad/s] for mu analysis and D-fits; resolve the resonances.
     max_iter : int
@@ -222,10 +223,15 @@ def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, 
     mixed : bool
         False (default): real scalars are scaled like complex ones in the K-step (a complex cover;
         the analysis still treats them as real). True: D,G-K iteration
-        (:func:`replication.robust.dgk.musyn_mixed`): the K-step uses the analysis' G scalings of
-        the real blocks too; repeated real scalars [-k, 0] are allowed (scaled per repetition in the
-        K-step, analysed with the repeated structure); the history gains ``g_order`` and ``beta``
-        columns and the printed table is the "DG-K ITERATION SUMMARY".
+        (:func:`replication.robust.dgk.musyn_mixed`): the K-step plant carries G scalings of the
+        real blocks too (re-optimised per frequency for the fitted D-scales at the level beta = the
+        analysed peak, fitted by para-skew rational functions, turned into an H-infinity condition by
+        a J-spectral factorisation); repeated real scalars [-k, 0] are allowed (scaled per repetition
+        in the K-step, analysed with the repeated structure); repeated complex scalars are not. An
+        iterate counts only when F_L(P, K) is stable (the K-step does not imply it; an unstable one
+        is recorded with peak_mu = inf). The history gains ``g_order`` and ``beta`` columns, the
+        printed table is the "DG-K ITERATION SUMMARY", and ``dscales`` / ``gscales`` are per block of
+        the split structure (each repetition of a real scalar its own block).
     g_order_max : int
         ``mixed=True``: highest number of poles of each real block's G fit (default 4).
     g_fit_tol : float
