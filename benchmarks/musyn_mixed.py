@@ -14,9 +14,13 @@ problem is a SISO loop G0 = 4 / ((s + a)(s + 2)) with performance block [W_P S; 
   [[-1, 0], [-1, 0], [1, 2]] and its controller is analysed with the repeated structure);
 * ``gain_pole``: input gain k in [0.5, 1.5] and pole a in [0.5, 1.5] (blk [[-1, 0], [-1, 0], [1, 2]]).
 
-    python benchmarks/musyn_mixed.py [--max-iter 12] [--only NAME ...] [--json out.json]
+    python benchmarks/musyn_mixed.py [--max-iter 12] [--only NAME ...] [--variants complex all_complex mixed]
+                                     [--json out.json]
 
-Prints a table of seconds, peak mixed mu, iterations, best iteration and controller order.
+Prints a table of seconds, peak mixed mu, iterations, best iteration and controller order, for three
+designs: ``mixed=False`` (the existing DK: real blocks real in the analysis, scaled like complex ones in
+the K-step), DK with every real scalar replaced by a complex one (analysis too; a textbook complex
+cover), and ``mixed=True``. Every controller's peak is that of the true structure.
 """
 
 import argparse
@@ -68,38 +72,48 @@ PROBLEMS = {
 }
 
 
-def run(name, max_iter):
+def run(name, max_iter, variants=("complex", "mixed", "all_complex")):
     P, blk = plant(**PROBLEMS[name])
     out = {"problem": name, "blk": blk}
     split = split_structure(blk)[1].tolist()
-    for mixed in (False, True):
+    all_complex = [[1, 1] if b == [-1, 0] else b for b in split]
+    for variant in variants:
+        mixed = variant == "mixed"
+        design_blk = {"mixed": blk, "complex": split, "all_complex": all_complex}[variant]
         t0 = time.perf_counter()
         # complex DK refuses repeated scalars: it designs on the cover with the repetitions independent,
-        # and its controller is then analysed with the repeated structure like the D,G-K design's
-        r = musyn(P, 1, 1, blk if mixed else split, OMEGA, mixed=mixed, max_iter=max_iter, verbose=False)
+        # and its controller is then analysed with the repeated structure like the D,G-K design's;
+        # "all_complex" designs with every real scalar replaced by a complex one (analysis too)
+        r = musyn(P, 1, 1, design_blk, OMEGA, mixed=mixed, max_iter=max_iter, verbose=False)
         peak, peak_w = r.peak_mu, r.peak_omega
-        if not mixed and split != blk:
+        if design_blk != blk:
             _, _, pk = _analyse(P, r.K, 1, 1, blk, OMEGA)
             peak, peak_w = pk.upper, pk.frequency
         sec = time.perf_counter() - t0
-        out["mixed" if mixed else "complex"] = dict(
+        out[variant] = dict(
             seconds=sec, peak_mu=float(peak), peak_omega=float(peak_w),
             iterations=int(len(r.history)), best_iteration=int(r.best_iteration), k_order=int(r.K.nstates),
             converged=bool(r.converged), stopped=r.stopped,
-            peaks=[float(v) for v in r.history["peak_mu"]])
+            peaks=[float(v) for v in r.history["peak_mu"]], design_peak_mu=float(r.peak_mu))
     return out
 
 
+LABELS = {"complex": "DK, mixed=False", "all_complex": "DK, reals as complex", "mixed": "D,G-K, mixed=True"}
+
+
 def table(results):
-    lines = ["| problem | blk | complex DK: peak mixed mu | s | iter (best) | K order | D,G-K: peak mixed mu | s | "
-             "iter (best) | K order | ratio |",
-             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    lines = ["| problem | blk | design | peak mixed mu | (design's own peak) | seconds | iterations (best) | K order |"
+             " vs mixed=False |",
+             "|---|---|---|---:|---:|---:|---:|---:|---:|"]
     for r in results:
-        c, m = r["complex"], r["mixed"]
-        lines.append(f"| {r['problem']} | {r['blk']} | {c['peak_mu']:.4f} | {c['seconds']:.1f} | "
-                     f"{c['iterations']} ({c['best_iteration']}) | {c['k_order']} | {m['peak_mu']:.4f} | "
-                     f"{m['seconds']:.1f} | {m['iterations']} ({m['best_iteration']}) | {m['k_order']} | "
-                     f"{m['peak_mu'] / c['peak_mu']:.3f} |")
+        ref = r["complex"]["peak_mu"] if "complex" in r else float("nan")
+        for v in ("complex", "all_complex", "mixed"):
+            if v not in r:
+                continue
+            c = r[v]
+            lines.append(f"| {r['problem']} | {r['blk']} | {LABELS[v]} | {c['peak_mu']:.4f} | "
+                         f"{c['design_peak_mu']:.4f} | {c['seconds']:.1f} | {c['iterations']} ({c['best_iteration']}) | "
+                         f"{c['k_order']} | {c['peak_mu'] / ref:.3f} |")
     return "\n".join(lines)
 
 
@@ -108,11 +122,12 @@ def main():
     ap.add_argument("--max-iter", type=int, default=12)
     ap.add_argument("--only", nargs="*", default=None)
     ap.add_argument("--json", default=None)
+    ap.add_argument("--variants", nargs="*", default=["complex", "all_complex", "mixed"])
     a = ap.parse_args()
     names = a.only or list(PROBLEMS)
     results = []
     for n in names:
-        results.append(run(n, a.max_iter))
+        results.append(run(n, a.max_iter, a.variants))
         print(json.dumps(results[-1]), flush=True)
     print(table(results))
     if a.json:

@@ -273,6 +273,12 @@ def designs():
     return P, cover, mixed
 
 
+@pytest.fixture(scope="module")
+def all_complex(designs):
+    """The textbook complex cover: DK with the real scalar replaced by a complex one (analysis too)."""
+    return musyn(designs[0], 1, 1, [[1, 1], [1, 2]], OMEGA, max_iter=6, verbose=False)
+
+
 def test_mixed_design_history_and_table(capsys):
     P = rp_plant_real()
     r = musyn(P, 1, 1, BLK, OMEGA, mixed=True, max_iter=2, verbose=True)
@@ -320,6 +326,17 @@ def test_mixed_beats_the_complex_cover_in_exact_robust_performance(designs):
     assert mixed.peak_mu < lo_cover
     # measured: the bound is tight on this one-real, one-complex structure
     assert mixed.peak_mu <= lo_mixed * 1.02
+
+
+def test_mixed_beats_the_all_complex_dk_design(designs, all_complex):
+    """Against DK with the real gain replaced by a complex one in analysis and K-step (better than
+    mixed=False on this loop, which fits complex D-scales to the mixed analysis' scalings): the D,G-K
+    design's certified peak is below that controller's exact robust-performance level (its brute-force
+    lower bound), which its own complex-mu peak bounds from above."""
+    _, _, mixed = designs
+    lo = exact_rp_lower(all_complex.K)
+    assert all_complex.peak_mu >= lo * (1 - 1e-6)
+    assert mixed.peak_mu < 0.95 * lo
 
 
 def test_mixed_design_is_within_a_bracket_of_the_optimum(designs):
