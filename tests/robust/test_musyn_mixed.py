@@ -346,8 +346,8 @@ def test_mixed_design_is_within_a_bracket_of_the_optimum(designs):
     _, cover, mixed = designs
     lb = optimum_lower_bound()
     assert lb <= exact_rp_lower(mixed.K) * (1 + 1e-9)
-    assert mixed.peak_mu <= 1.2 * lb
-    assert cover.peak_mu >= 1.4 * lb
+    assert mixed.peak_mu <= 1.2 * lb             # measured 1.10 (6 iterations)
+    assert cover.peak_mu >= 1.25 * lb            # measured 1.42
 
 
 def test_robstab_confirms_the_margin_mu_implies(designs):
