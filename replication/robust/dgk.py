@@ -381,7 +381,6 @@ def star(S, P, nz, nw):
     outputs [z; y]): inputs [b; u], outputs [a; y]."""
     AS, BS, CS, _ = S
     Ap, Bp, Cp, Dp = ssdata(P)
-    nu, ny = Bp.shape[1] - nw, Cp.shape[0] - nz
     B1, B2 = BS[:, :nz], BS[:, nz:]
     C1, C2 = CS[:nz], CS[nz:]                     # a = C1 x_S + z,  v = C2 x_S + b
     Bw, Bu = Bp[:, :nw], Bp[:, nw:]
@@ -398,7 +397,6 @@ def star(S, P, nz, nw):
     else:
         B, C = Bp, Cp
     D = np.block([[zb, zu], [Dyw, Dyu]])
-    del ny, nu
     return control.ss(A, B, C, D)
 
 
@@ -507,8 +505,31 @@ def dg_step(P, K, mu, split, omega, beta, nmeas, ncon, d_order_max, g_order_max,
 def musyn_mixed(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, g_order_max=4, fit_tol=0.02,
                 g_fit_tol=0.05, tol_perf=0.01, verbose=True, hinf_options=None, K0=None, d_band=None,
                 mu_method="auto", gamma_backoff=0.01, patience=2):
-    """D,G-K iteration (see :func:`replication.robust.musyn` with ``mixed=True``)."""
-    structure, split_blk, _owner = split_structure(blk)
+    """D,G-K iteration: :func:`replication.robust.musyn` with ``mixed=True`` (same parameters; see the
+    module docstring for the K-step).
+
+    Per iteration: K-step on :func:`dg_plant` (the first with D = 1, G = 0, beta = 1: plain H-infinity
+    synthesis on P), analysis of F_L(P, K) with ``blk`` as given (:func:`replication.robust.dk._analyse`),
+    iterate selection as in DK (an unstable F_L(P, K) never counts), then :func:`dg_step` on that iterate
+    (or on the best one when it was unstable) at beta = its analysed peak.
+
+    Returns
+    -------
+    MusynResult
+        With history columns :data:`HISTORY_COLUMNS` (``gamma`` is the K-step's norm on the scaled plant,
+        relative to beta; ``beta`` the level of that K-step's scalings), ``dscales`` / ``gscales`` per block
+        of the split structure, ``beta``.
+
+    Raises
+    ------
+    ValueError
+        For a repeated complex scalar (naming the block), a ``blk`` that does not match P, a bad
+        ``g_order_max``.
+    HinfError, RuntimeError, DGKError
+        If the first K-step fails (later failures keep the best iterate and set ``stopped``);
+        RuntimeError also when no iterate stabilises F_L(P, K).
+    """
+    structure, split_blk, _ = split_structure(blk)
     split = BlockStructure.from_blk(split_blk)
     repeated = len(split.blocks) != len(structure.blocks)
     omega = np.asarray(omega, dtype=float)
