@@ -471,3 +471,27 @@ def test_without_real_blocks_dgk_is_dk():
     # the second K-step's gamma is DK's divided by the level beta = the first iterate's peak
     assert dg.history["gamma"].iloc[1] == pytest.approx(dk.history["gamma"].iloc[1] / dk.history["peak_mu"].iloc[0],
                                                         rel=1e-3)
+
+
+def test_kstep_plant_reproduces_the_analysis_it_was_fitted_to():
+    """The D,G step at beta = the analysed peak of a controller K: on the resulting K-step plant, K itself
+    has norm ~ 1 = max mu / beta (the fitted D, G reproduce the mixed bound: the peak is at omega = 0,
+    where G = 0 and the bound is the D-scaled sigma-bar, so the norm cannot be much below 1; measured
+    1.006), while the same D-scales without G give the complex bound's scaled value (measured 2.27). The
+    norm by a numpy sweep (lower bound) and a Hamiltonian certificate (upper), not the package's AB13DD."""
+    from replication.robust import dgk, hinfsyn
+    from replication.robust.dk import _analyse
+    from ..independent_norm import hinf_bracket
+    P = rp_plant_real()
+    split = BlockStructure.from_blk(BLK)
+    K = hinfsyn(P, 1, 1, backoff=0.01).K
+    CL, mu, pk = _analyse(P, K, 1, 1, BLK, OMEGA)
+    sc, phi = dgk.dg_step(P, K, mu, split, OMEGA, pk.upper, 1, 1, 4, 4, 0.02, 0.05)
+    assert sc.g_order > 0 and sc.beta == pk.upper
+    lo, hi = hinf_bracket(lft_lower(dgk.dg_plant(P, sc, split, 1, 1), K, 1, 1))
+    assert 1 - 1e-3 <= lo and hi <= 1.02
+    # the frequency-wise optimum the fit approximates: at most the fitted value, about 1
+    assert np.max(phi) <= hi * (1 + 1e-9) and np.max(phi) >= 1 - 1e-3
+    plain = dgk.Scalings(sc.dscales, (None,) * len(sc.gfits), sc.beta)
+    lo0, _ = hinf_bracket(lft_lower(dgk.dg_plant(P, plain, split, 1, 1), K, 1, 1))
+    assert lo0 > 1.5
