@@ -12,7 +12,9 @@ problem is a SISO loop G0 = 4 / ((s + a)(s + 2)) with performance block [W_P S; 
 * ``gain_sensor``: one gain k in [0.4, 1.6] at the actuator and at the sensor (a real scalar repeated
   twice, blk [[-2, 0], [1, 2]]; complex DK, which refuses repeated scalars, designs on the cover
   [[-1, 0], [-1, 0], [1, 2]] and its controller is analysed with the repeated structure);
-* ``gain_pole``: input gain k in [0.5, 1.5] and pole a in [0.5, 1.5] (blk [[-1, 0], [-1, 0], [1, 2]]).
+* ``gain_pole``: input gain k in [0.5, 1.5] and pole a in [0.5, 1.5] (blk [[-1, 0], [-1, 0], [1, 2]]);
+* ``gain_complex``: input gain k in [0.4, 1.6] and a complex input multiplicative uncertainty
+  W_I = (s + 0.2) / (0.5 s + 1) (blk [[-1, 0], [1, 1], [1, 2]]).
 
     python benchmarks/musyn_mixed.py [--max-iter 12] [--only NAME ...] [--variants complex all_complex mixed]
                                      [--json out.json]
@@ -37,17 +39,18 @@ from replication.robust.dk import _analyse
 OMEGA = np.logspace(-3, 3, 120)
 
 
-def plant(r_gain, r_sensor=0.0, r_pole=0.0):
-    """Generalised plant: inputs [w (one per real channel); d; u], outputs [z; z_p; z_u; y]."""
+def plant(r_gain, r_sensor=0.0, r_pole=0.0, complex_input=False):
+    """Generalised plant: inputs [w (one per uncertainty channel); d; u], outputs [z; z_p; z_u; y]."""
     Wp = control.ss(control.tf([0.5, 1.0], [1.0, 1e-3]))
     Wu = control.ss(control.tf([0.1], [1.0]))
+    WI = control.ss(control.tf([1.0, 0.2], [0.5, 1.0]))
     G2 = control.ss(control.tf([4.0], [1.0, 2.0]))
     # 1 / (s + a), a = 1 + r_pole delta: x' = -x - w_a + v, z_a = r_pole x
     Ga = control.ss([[-1.0]], [[1.0, -1.0]], [[1.0], [r_pole]], np.zeros((2, 2)),
                     inputs=["v", "wa"], outputs=["xa", "za"])
     parts = [Ga,
              control.ss(G2.A, G2.B, G2.C, G2.D, inputs=["xa"], outputs=["yg"]),
-             control.summing_junction(["u", "wk"], "v"),
+             control.summing_junction(["u", "wk", "wc"] if complex_input else ["u", "wk"], "v"),
              control.ss([], [], [], [[r_gain]], inputs=["u"], outputs=["zk"]),
              control.summing_junction(["yg", "d"], "yp"),
              control.ss([], [], [], [[r_sensor]], inputs=["yp"], outputs=["zs"]),
@@ -55,11 +58,15 @@ def plant(r_gain, r_sensor=0.0, r_pole=0.0):
              control.ss(Wp.A, Wp.B, Wp.C, Wp.D, inputs=["yp"], outputs=["zp"]),
              control.ss(Wu.A, Wu.B, Wu.C, Wu.D, inputs=["u"], outputs=["zu"]),
              control.ss([], [], [], [[-1.0]], inputs=["ym"], outputs=["y"])]
+    if complex_input:
+        parts.append(control.ss(WI.A, WI.B, WI.C, WI.D, inputs=["u"], outputs=["zc"]))
     w, z, blk = ["wk"], ["zk"], [[-1, 0]]
     if r_sensor:
         w, z, blk = ["wk", "ws"], ["zk", "zs"], [[-2, 0]]
     if r_pole:
         w, z, blk = w + ["wa"], z + ["za"], blk + [[-1, 0]]
+    if complex_input:
+        w, z, blk = w + ["wc"], z + ["zc"], blk + [[1, 1]]
     P = control.interconnect(parts, inputs=w + ["d", "u"], outputs=z + ["zp", "zu", "y"])
     return control.ss(P.A, P.B, P.C, P.D), blk + [[1, 2]]
 
@@ -69,6 +76,7 @@ PROBLEMS = {
     "gain50": dict(r_gain=0.5),
     "gain_sensor": dict(r_gain=0.6, r_sensor=0.6),
     "gain_pole": dict(r_gain=0.5, r_pole=0.5),
+    "gain_complex": dict(r_gain=0.6, complex_input=True),
 }
 
 
