@@ -419,6 +419,7 @@ def _perf_norm_repeated(K, x):
     return float(np.max(np.abs(S) * np.sqrt(np.abs(wp) ** 2 + np.abs(k * wu * kk) ** 2)))
 
 
+@pytest.mark.slow            # about 11 s alone (the repeated structure's D,G analysis): CI's pytest -m slow
 def test_repeated_real_scalar():
     """[-2, 0]: the K-step scales the two repetitions independently (a cover), the analysis keeps the
     repeated structure. The returned peak is an upper bound of the exact robust-performance level
