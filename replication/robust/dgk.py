@@ -440,9 +440,11 @@ def dg_plant(P, scalings, split, nmeas, ncon):
 
     On the axis F_L(S * P_hat, K) = S * Nh, Nh = D_L F_L(P, K) D_R^-1 / beta with the rational D's, and
     sigma-bar(S * Nh) <= 1 exactly where [Nh; I]^H Pi [Nh; I] <= 0 with the rational H (where that holds,
-    Psi_21 Nh + Psi_22 is invertible: b = 0 forces a = 0 and so v = 0). Stability of F_L(P, K) is not
-    implied by the K-step's internal stability (S closes a loop around Nh): :func:`musyn_mixed` checks it
-    on the analysed closed loop.
+    Psi_21 Nh + Psi_22 is invertible: b = 0 forces a = 0 and so v = 0). With S, D and D^-1 stable, a
+    K-step norm gamma < 1 (internally stable) implies F_L(P, K) stable: along S * (t Nh), t in [0, 1], no
+    pole can cross the axis, since that needs b = 0 with v != 0, which the strict Pi condition at t = 0 and
+    t = 1 (convex in t) excludes (helper-11's review). With gamma >= 1 nothing is implied; either way
+    :func:`musyn_mixed` decides stability on the analysed closed loop itself.
 
     Raises
     ------
@@ -511,7 +513,9 @@ def musyn_mixed(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, g_order_
     Per iteration: K-step on :func:`dg_plant` (the first with D = 1, G = 0, beta = 1: plain H-infinity
     synthesis on P), analysis of F_L(P, K) with ``blk`` as given (:func:`replication.robust.dk._analyse`),
     iterate selection as in DK (an unstable F_L(P, K) never counts), then :func:`dg_step` on that iterate
-    (or on the best one when it was unstable) at beta = its analysed peak.
+    (or on the best one when it was unstable) at beta = its analysed peak. When an unstable iterate's
+    scalings came from the best iterate itself, the next K-step would repeat it exactly (nothing in the
+    step is random): the loop stops there with ``stopped`` saying so, not converged.
 
     Returns
     -------
@@ -541,6 +545,7 @@ def musyn_mixed(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, g_order_
     if not (isinstance(g_order_max, (int, np.integer)) and g_order_max >= 0):
         raise ValueError(f"musyn: g_order_max: expected an integer >= 0, got {g_order_max!r}")
     scal = identity_scalings(split)
+    scal_from = None                          # the iteration whose analysis gave ``scal`` (None: D = 1, G = 0)
     rows, best, t_fit, stopped, converged, idle = [], None, 0.0, "", False, 0
     hinf_opts = {"rtol": 1e-4, "margin": 5e-4, "backoff": gamma_backoff, **(hinf_options or {})}
 
@@ -572,6 +577,7 @@ def musyn_mixed(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, g_order_
                 t1 = time.perf_counter()
                 scal, _ = dg_step(P, K0, sweep_for_fit(CL, mu), split, omega, pk.upper, nmeas, ncon,
                                   d_order_max, g_order_max, fit_tol, g_fit_tol, d_band)
+                scal_from = 0
                 t_fit = time.perf_counter() - t1
     for it in range(1, max_iter + 1):
         t0 = time.perf_counter()
@@ -600,6 +606,12 @@ def musyn_mixed(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, g_order_
         if improved:
             best = (peak, peak_w, K, CL, mu, scal, it)
         idle = 0 if improved else idle + 1
+        if not stable and best is not None and scal_from == best[6]:
+            stopped = (f"iteration {it}: F_L(P, K) is unstable, and its scalings came from the best iterate "
+                       f"({best[6]}): the next K-step would repeat it")
+            if verbose:
+                print(f"{it:>4d}  stopped, {stopped}", flush=True)
+            break
         if idle >= patience or single:
             converged = best is not None
             break
@@ -615,6 +627,7 @@ def musyn_mixed(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, g_order_
         t1 = time.perf_counter()
         scal, _ = dg_step(P, src_K, sweep_for_fit(src_CL, src_mu), split, omega, src_peak, nmeas, ncon,
                           d_order_max, g_order_max, fit_tol, g_fit_tol, d_band)
+        scal_from = it if stable else best[6]
         t_fit = time.perf_counter() - t1
     if best is None:
         raise RuntimeError("musyn(mixed=True): no iterate stabilises the closed loop")

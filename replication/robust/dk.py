@@ -228,8 +228,9 @@ def musyn(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, fit_tol=0.02, 
         analysed peak, fitted by para-skew rational functions, turned into an H-infinity condition by
         a J-spectral factorisation); repeated real scalars [-k, 0] are allowed (scaled per repetition
         in the K-step, analysed with the repeated structure); repeated complex scalars are not. An
-        iterate counts only when F_L(P, K) is stable (the K-step does not imply it; an unstable one
-        is recorded with peak_mu = inf). The history gains ``g_order`` and ``beta`` columns, the
+        iterate counts only when F_L(P, K) is stable (a K-step norm below 1 implies it, one at or above 1
+        does not; an unstable one is recorded with peak_mu = inf, and stops the loop when the next
+        K-step would repeat it). The history gains ``g_order`` and ``beta`` columns, the
         printed table is the "DG-K ITERATION SUMMARY", and ``dscales`` / ``gscales`` are per block of
         the split structure (each repetition of a real scalar its own block).
     g_order_max : int

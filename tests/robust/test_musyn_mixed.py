@@ -23,7 +23,7 @@ import slycot
 from scipy.optimize import minimize_scalar
 
 from replication.robust import feedback, freqresp, lft_lower, musyn, mussv, robstab, ureal
-from replication.robust.dgk import (GFit, channels, dg_plant, fit_g, j_spectral_factor, multiplier_q, optimal_g,
+from replication.robust.dgk import (GFit, dg_plant, fit_g, j_spectral_factor, multiplier_q, optimal_g,
                                     scattering, split_structure, Scalings)
 from replication.robust.structure import BlockStructure
 
@@ -456,6 +456,34 @@ def test_k0_warm_start_and_failed_kstep_keep_the_best(designs, monkeypatch):
     assert r.history["peak_mu"].iloc[0] == pytest.approx(mixed.peak_mu, rel=1e-9)
     assert r.best_iteration == 0 and np.allclose(r.K.A, mixed.K.A) and r.peak_mu == r.history["peak_mu"].iloc[0]
     assert r.stopped.startswith("iteration 1: K-step failed (refused for the test)")
+    assert not r.converged
+
+
+def test_an_unstable_iterate_from_the_best_scalings_stops_instead_of_repeating(designs, monkeypatch):
+    """helper-11's review: an iterate whose closed loop is unstable, made from the best iterate's own
+    scalings, would be made again by the next K-step (nothing in it is random). The loop stops there,
+    keeps the best iterate, and does not call that converged. The second K-step is replaced by a
+    controller of the opposite sign and 100 times the gain, whose loop is unstable (checked by numpy)."""
+    from types import SimpleNamespace
+    from replication.robust import dgk
+    P, _, _ = designs
+    real_kstep, calls = dgk._kstep, []
+
+    def kstep(PD, nmeas, ncon, opts):
+        out = real_kstep(PD, nmeas, ncon, opts)
+        calls.append(out)
+        if len(calls) == 2:
+            return SimpleNamespace(K=-100.0 * out.K, gamma=out.gamma)
+        return out
+    monkeypatch.setattr(dgk, "_kstep", kstep)
+    r = musyn(P, 1, 1, BLK, OMEGA, mixed=True, max_iter=6, verbose=False)
+    bad = -100.0 * calls[1].K
+    Acl = lft_lower(P, bad, 1, 1).A
+    assert np.max(np.linalg.eigvals(np.asarray(Acl)).real) > 0                # the replacement is unstable
+    assert len(calls) == 2 and list(r.history["iteration"]) == [1, 2]
+    assert np.isinf(r.history["peak_mu"].iloc[1]) and np.isfinite(r.history["peak_mu"].iloc[0])
+    assert r.best_iteration == 1 and r.peak_mu == r.history["peak_mu"].iloc[0]
+    assert r.stopped.startswith("iteration 2: F_L(P, K) is unstable") and "best iterate (1)" in r.stopped
     assert not r.converged
 
 
