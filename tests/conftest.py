@@ -38,6 +38,12 @@ def replicate(cwd, *args):
                           capture_output=True, text=True, timeout=1200)
 
 
+def pytest_addoption(parser):
+    parser.addoption("--no-fast-run", action="store_true",
+                     help="deselect the tests of the shared fast-configuration run (the engine, model, stage "
+                          "and claims tests alone; benchmarks/tests.py times both)")
+
+
 def pytest_configure(config):
     """In a pytest-xdist worker, one BLAS thread: the workers already use every core, and OpenBLAS threads
     that wait by spinning would take turns with the other worker's (the subprocess runs keep the default)."""
@@ -58,6 +64,10 @@ def pytest_collection_modifyitems(config, items):
     shared fast-configuration run goes to one worker, so that run happens once. Those tests come first,
     so that the longest group (the run, about a minute and a half) starts at once beside the others."""
     uses_run = {id(item) for item in items if "fast_run" in getattr(item, "fixturenames", ())}
+    if config.getoption("--no-fast-run"):
+        config.hook.pytest_deselected(items=[item for item in items if id(item) in uses_run])
+        items[:] = [item for item in items if id(item) not in uses_run]
+        uses_run = set()
     for item in items:
         group = "fast_run" if id(item) in uses_run else item.nodeid.split("::")[0]
         item.add_marker(pytest.mark.xdist_group(group))
