@@ -239,9 +239,10 @@ def git_head(repo):
 def render(records):
     """The RESULTS.md section: one table of the runs and one of the rules, a column per record."""
     labels = list(records)
-    out = [BEGIN, "## Workflow speed: cold, no-op and incremental runs (issue 12)", "",
+    out = [BEGIN, "## Workflow speed: cold, no-op and incremental runs (issues 12 and 25)", "",
            "`python benchmarks/workflow.py --label NAME`: medians of `--repeat` runs of `replicate --cores 2` "
-           "in fresh folders (see the script's docstring). Goals: cold <= 20 s, no-op <= 1.5 s.", ""]
+           "in fresh folders (see the script's docstring). Goals (issue 25): cold <= 60 s, no-op <= 1.5 s, "
+           "incremental after `weights.W_u` <= 20 s (issue 12's were cold <= 20 s, no-op <= 1.5 s).", ""]
     for lb in labels:
         r = records[lb]
         plugins = r.get("executor_plugins")
