@@ -520,9 +520,11 @@ def musyn_mixed(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, g_order_
     Returns
     -------
     MusynResult
-        With history columns :data:`HISTORY_COLUMNS` (``gamma`` is the K-step's norm on the scaled plant,
-        relative to beta; ``beta`` the level of that K-step's scalings), ``dscales`` / ``gscales`` per block
-        of the split structure, ``beta``.
+        With history columns :data:`HISTORY_COLUMNS` (``gamma`` is the K-step's norm of S * Nh at the level
+        ``beta`` of that K-step's scalings: gamma < 1 says the K-step condition holds at beta, and then
+        F_L(P, K) is stable; with G != 0 it is not a ratio of levels, since the condition at another level t
+        needs Nh and H both scaled by beta / t), ``dscales`` / ``gscales`` per block of the split structure,
+        ``beta``.
 
     Raises
     ------
