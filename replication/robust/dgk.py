@@ -162,6 +162,12 @@ def fit_g(omega, target, order, weight=None, band=None, ridge=1e-8):
     omega = np.asarray(omega, dtype=float)
     target = np.asarray(target, dtype=float)
     wt = np.ones_like(omega) if weight is None else np.asarray(weight, dtype=float)
+    # H = f(s) - f(-s) vanishes at omega = 0 whatever f is: a grid point there carries nothing to fit and
+    # would put the poles' band at log(0) (helper-11's review)
+    keep = omega > 0
+    omega, target, wt = omega[keep], target[keep], wt[keep]
+    if omega.size == 0:
+        raise ValueError("fit_g: omega: expected at least one frequency > 0, got none")
     sw = np.sqrt(wt)
     scale = np.sqrt(np.sum(wt * target ** 2) / np.sum(wt))
     order = int(order)

@@ -115,10 +115,15 @@ def test_fit_g_recovers_a_known_imaginary_part():
     w = np.logspace(-3, 3, 200)
     target = np.array([_f_closed_form(true, 1j * wk).imag for wk in w])
     fit = fit_g(w, target, 4)
-    assert fit.rms_error < 1e-2
+    assert fit.rms_error < 1e-4                     # measured 7.5e-6 (helper-11); without the pole refinement 0.166
     assert np.all(fit.poles > 0)
     got = fit.imag(w)
-    assert np.max(np.abs(got - target)) < 0.05 * np.max(np.abs(target))
+    assert np.max(np.abs(got - target)) < 1e-3 * np.max(np.abs(target))
+    # a grid point at omega = 0 (where H = f(s) - f(-s) is 0 for every f) changes nothing
+    at0 = fit_g(np.concatenate([[0.0], w]), np.concatenate([[0.0], target]), 4)
+    assert np.allclose(at0.poles, fit.poles) and np.allclose(at0.residues, fit.residues)
+    with pytest.raises(ValueError, match="at least one frequency > 0"):
+        fit_g(np.zeros(3), np.ones(3), 2)
 
 
 def test_optimal_g_scalar_closed_form():
