@@ -541,6 +541,13 @@ def musyn_mixed(P, nmeas, ncon, blk, omega, max_iter=12, d_order_max=4, g_order_
         If the first K-step fails (later failures keep the best iterate and set ``stopped``);
         RuntimeError also when no iterate stabilises F_L(P, K).
     """
+    # the checks of musyn's, for a direct call (helper-11's review)
+    if not 0 < tol_perf < 1:
+        raise ValueError(f"musyn: tol_perf: expected 0 < tol_perf < 1, got {tol_perf}")
+    if not (isinstance(patience, (int, np.integer)) and patience >= 1):
+        raise ValueError(f"musyn: patience: expected an integer >= 1, got {patience!r}")
+    if not (isinstance(max_iter, (int, np.integer)) and max_iter >= 1):
+        raise ValueError(f"musyn: max_iter: expected an integer >= 1 (mixed=True), got {max_iter!r}")
     structure, split_blk, _ = split_structure(blk)
     split = BlockStructure.from_blk(split_blk)
     repeated = len(split.blocks) != len(structure.blocks)

@@ -378,6 +378,11 @@ def test_bad_inputs():
         musyn(P, 1, 1, BLK, OMEGA, mixed=True, g_order_max=-1, verbose=False)
     with pytest.raises(ValueError, match="tol_perf"):
         musyn(P, 1, 1, BLK, OMEGA, mixed=True, tol_perf=0, verbose=False)
+    from replication.robust.dgk import musyn_mixed          # called directly: the same checks
+    for kw, key in ((dict(tol_perf=1.5), "tol_perf"), (dict(patience=0), "patience"),
+                    (dict(max_iter=0), "max_iter: expected an integer >= 1")):
+        with pytest.raises(ValueError, match=key):
+            musyn_mixed(P, 1, 1, BLK, OMEGA, verbose=False, **kw)
 
 
 def test_split_structure():
